@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.22)
+project(rmpwbc VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the controller's timing claims are made on optimised code.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RMPWBC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RMPWBC_BUILD_TESTS "Build the test suite" ON)
+option(RMPWBC_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
+option(RMPWBC_NATIVE "Optimise for the build machine (-march=native); off for portable robot images" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# Warnings as errors for the project's own code only; third-party headers are included as SYSTEM.
+add_library(rmpwbc_warnings INTERFACE)
+target_compile_options(rmpwbc_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+  -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2 -Werror)
+
+add_library(rmpwbc_options INTERFACE)
+target_link_libraries(rmpwbc_options INTERFACE rmpwbc_warnings Eigen3::Eigen)
+target_include_directories(rmpwbc_options INTERFACE ${PROJECT_SOURCE_DIR})
+# Fixed-size Eigen objects live inside std::array and plain structs; C++17 aligned new covers heap cases at start-up.
+target_compile_definitions(rmpwbc_options INTERFACE EIGEN_MPL2_ONLY)
+if(RMPWBC_NATIVE)
+  target_compile_options(rmpwbc_options INTERFACE -march=native)
+endif()
+if(RMPWBC_SANITIZE)
+  target_compile_options(rmpwbc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(rmpwbc_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Each part of the tree owns its CMakeLists.txt. Order matters only for the code generator, which must exist
+# before the generated model is requested.
+add_subdirectory(codegen)
+add_subdirectory(firmware)
+add_subdirectory(hal)
+add_subdirectory(sim_host)
+
+if(RMPWBC_BUILD_TESTS OR RMPWBC_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,52 @@
+// A small, strict configuration-file reader for start-up (it allocates and throws; never use it on the tick).
+//
+// Format: INI-like, one `key = value` per line, `[section]` headers prefix keys as `section.key`, `#` starts a
+// comment. Values are numbers, booleans (true/false) or bare words. Why strict: a tuned gain that silently falls
+// back to its default because of a typo is the worst kind of configuration bug, so every key must be consumed by
+// the program (`requireAllConsumed`), every number must parse completely and lie in its documented range, and
+// every error names the file, the line and the key.
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace rmpwbc::config {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class ConfigFile {
+ public:
+  // Parses `text`; `origin` names it in error messages (usually the path).
+  static ConfigFile parse(const std::string& text, const std::string& origin);
+  static ConfigFile load(const std::string& path);
+
+  [[nodiscard]] bool has(const std::string& key) const;
+  // Reads a number and checks it lies in [min, max]; returns `fallback` if the key is absent.
+  double getDouble(const std::string& key, double fallback, double min, double max);
+  int getInt(const std::string& key, int fallback, int min, int max);
+  bool getBool(const std::string& key, bool fallback);
+  // Reads a word that must be one of `choices` (comma-separated in the message), e.g. "conservative|extended".
+  std::string getChoice(const std::string& key, const std::string& fallback,
+                        std::initializer_list<const char*> choices);
+  // Throws naming every key present in the file that no getter asked for (catches misspelt keys).
+  void requireAllConsumed() const;
+  [[nodiscard]] const std::string& origin() const { return origin_; }
+
+ private:
+  struct Entry {
+    std::string value;
+    int line = 0;
+    mutable bool consumed = false;
+  };
+  const Entry* find(const std::string& key) const;
+  [[noreturn]] void fail(const Entry& entry, const std::string& key, const std::string& problem) const;
+
+  std::string origin_;
+  std::map<std::string, Entry> entries_;
+};
+
+}  // namespace rmpwbc::config

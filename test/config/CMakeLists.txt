@@ -1,0 +1,1 @@
+rmpwbc_add_test(test_config_file SOURCES test_config_file.cpp LIBS rmpwbc::config)

@@ -1,0 +1,137 @@
+#include "firmware/safety/safety_supervisor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "test/support/allocation_counter.hpp"
+
+namespace rmpwbc::safety {
+namespace {
+
+constexpr int kJoints = 6;
+constexpr int kFeet = 2;
+using Supervisor = SafetySupervisor<kJoints, kFeet>;
+
+struct Fixture {
+  io::SensorFrame<kJoints> sensors;
+  SafetyInputs<kFeet> inputs;
+  io::CommandFrame<kJoints> command;
+  Fixture() {
+    inputs.base_height = 0.45;
+    inputs.foot_should_be_in_contact = {true, true};
+    inputs.foot_height = {0.0, 0.0};
+    for (auto& c : command.joints) c = io::JointCommand{0.3, 0.0, 5.0, 1.5, 2.0, true};
+  }
+  void tick(Supervisor& s, double t) {
+    sensors.timestamp_ns = static_cast<std::int64_t>(t * 1e9);
+    s.update(sensors, inputs, command);
+  }
+};
+
+TEST(SafetySupervisor, PassesCommandsThroughWhileHealthy) {
+  Supervisor s;
+  Fixture f;
+  f.tick(s, 0.0);
+  EXPECT_EQ(s.status().state, SafetyState::kRunning);
+  EXPECT_DOUBLE_EQ(f.command.joints[0].tau_ff, 2.0);
+  EXPECT_TRUE(f.command.joints[0].enable);
+}
+
+struct FaultCase {
+  const char* name;
+  void (*inject)(Fixture&);
+  FaultReason expected;
+};
+
+TEST(SafetySupervisor, EachFaultTripsWithItsReasonThenDampsThenSwitchesOff) {
+  const FaultCase cases[] = {
+      {"low base", [](Fixture& f) { f.inputs.base_height = 0.2; }, FaultReason::kBaseTooLow},
+      {"nan base", [](Fixture& f) { f.inputs.base_height = std::numeric_limits<double>::quiet_NaN(); },
+       FaultReason::kBaseTooLow},
+      {"roll", [](Fixture& f) { f.inputs.roll = -0.9; }, FaultReason::kTiltTooLarge},
+      {"pitch", [](Fixture& f) { f.inputs.pitch = 0.9; }, FaultReason::kTiltTooLarge},
+      {"stance foot", [](Fixture& f) { f.inputs.foot_height[1] = 0.15; }, FaultReason::kStanceFootLifted},
+      {"nan command", [](Fixture& f) { f.command.joints[3].tau_ff = std::numeric_limits<double>::infinity(); },
+       FaultReason::kNonFiniteCommand},
+      {"velocity", [](Fixture& f) { f.sensors.joint_velocity[2] = 100.0; }, FaultReason::kJointVelocityLimit},
+      {"stop", [](Fixture& f) { f.inputs.stop_requested = true; }, FaultReason::kExternalStop},
+  };
+  for (const FaultCase& c : cases) {
+    SCOPED_TRACE(c.name);
+    Supervisor s;
+    s.setJointVelocityLimits({30, 30, 30, 30, 30, 30});
+    Fixture f;
+    f.tick(s, 1.0);
+    c.inject(f);
+    f.tick(s, 1.002);
+    EXPECT_EQ(s.status().state, SafetyState::kDamping);
+    EXPECT_EQ(s.status().reason, c.expected);
+    for (const auto& j : f.command.joints) {
+      EXPECT_TRUE(j.enable);
+      EXPECT_EQ(j.kp, 0.0);
+      EXPECT_EQ(j.tau_ff, 0.0);
+      EXPECT_EQ(j.kd, s.limits().damping_kd);
+    }
+    // Latched: healthy inputs do not bring it back.
+    Fixture healthy;
+    healthy.tick(s, 1.004);
+    EXPECT_EQ(s.status().state, SafetyState::kDamping);
+    healthy.tick(s, 1.002 + s.limits().damping_duration + 1e-6);
+    EXPECT_EQ(s.status().state, SafetyState::kOff);
+    for (const auto& j : healthy.command.joints) {
+      EXPECT_FALSE(j.enable);
+      EXPECT_EQ(j.kd, 0.0);
+    }
+    s.reset();
+    healthy = Fixture{};
+    healthy.tick(s, 5.0);
+    EXPECT_EQ(s.status().state, SafetyState::kRunning);
+  }
+}
+
+TEST(SafetySupervisor, ToleratesBriefSensorAndControllerFaults) {
+  Supervisor s;
+  Fixture f;
+  f.sensors.fault_flags = io::kFaultImuStale;
+  for (int i = 0; i < s.limits().max_sensor_fault_ticks; ++i) f.tick(s, 0.002 * i);
+  EXPECT_EQ(s.status().state, SafetyState::kRunning);
+  f.tick(s, 1.0);
+  EXPECT_EQ(s.status().reason, FaultReason::kSensorFault);
+
+  Supervisor s2;
+  Fixture g;
+  g.inputs.controller_ok = false;
+  for (int i = 0; i < s2.limits().max_controller_fault_ticks; ++i) g.tick(s2, 0.002 * i);
+  EXPECT_EQ(s2.status().state, SafetyState::kRunning);
+  g.inputs.controller_ok = true;  // a good tick resets the count
+  g.tick(s2, 0.5);
+  g.inputs.controller_ok = false;
+  for (int i = 0; i < s2.limits().max_controller_fault_ticks; ++i) g.tick(s2, 0.6 + 0.002 * i);
+  EXPECT_EQ(s2.status().state, SafetyState::kRunning);
+  g.tick(s2, 1.0);
+  EXPECT_EQ(s2.status().reason, FaultReason::kControllerFault);
+}
+
+TEST(SafetySupervisor, SwingFootMayBeHigh) {
+  Supervisor s;
+  Fixture f;
+  f.inputs.foot_should_be_in_contact = {true, false};
+  f.inputs.foot_height = {0.0, 0.3};
+  f.tick(s, 0.0);
+  EXPECT_EQ(s.status().state, SafetyState::kRunning);
+}
+
+TEST(SafetySupervisor, UpdateAllocatesNothing) {
+  if (!test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable under sanitizers";
+  Supervisor s;
+  Fixture f;
+  test::AllocationScope scope;
+  for (int i = 0; i < 100; ++i) f.tick(s, 0.002 * i);
+  f.inputs.base_height = 0.0;
+  for (int i = 100; i < 200; ++i) f.tick(s, 0.002 * i);
+  EXPECT_EQ(scope.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace rmpwbc::safety

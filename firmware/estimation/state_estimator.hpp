@@ -13,8 +13,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "firmware/io/sensor_frame.hpp"
 
@@ -187,7 +189,7 @@ class StateEstimator {
   static double sq(double x) { return x * x; }
 
   double lowPassAlpha() const {
-    const double tau = 1.0 / (2.0 * M_PI * settings_.mocap_cutoff_hz);
+    const double tau = 1.0 / (2.0 * std::numbers::pi * settings_.mocap_cutoff_hz);
     return settings_.dt / (settings_.dt + tau);
   }
 

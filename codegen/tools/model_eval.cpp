@@ -1,0 +1,282 @@
+// model-eval: evaluates a generated robot model at one state and prints everything as JSON.
+//
+//   model-eval pat --q "0 0 0.45 0 0 0 1 0.16 -0.46 1.2 -0.16 -0.46 1.2" --v "0 0 0 0 0 0 0 0 0 0 0 0"
+//   echo '{"robot":"pat","q":[...],"v":[...]}' | model-eval
+//
+// Input and output are documented in codegen/README.md. Exit status: 0 ok, 1 bad input, 2 bad command line.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "codegen/reference/reference_model.hpp"
+#include "rmpwbc/robots/mini_cheetah_model.hpp"
+#include "rmpwbc/robots/pat_model.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+int usage(const std::string& why) {
+  std::cerr << "model-eval: " << why << "\n"
+            << "usage: model-eval <robot> --q \"<nq numbers>\" [--v \"<nv numbers>\"] [--reference] [--compact]\n"
+            << "       model-eval [--reference] [--compact] < {\"robot\": \"pat\", \"q\": [...], \"v\": [...]}\n"
+            << "robots: pat, mini_cheetah. Numbers separated by spaces and/or commas; v defaults to zeros.\n";
+  return 2;
+}
+
+std::vector<double> parseList(const std::string& text, const char* what) {
+  std::vector<double> out;
+  std::string t = text;
+  for (char& c : t) {
+    if (c == ',') c = ' ';
+  }
+  std::istringstream in(t);
+  std::string tok;
+  while (in >> tok) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    if (end == tok.c_str() || *end != '\0') throw InputError(std::string(what) + ": malformed number '" + tok + "'");
+    out.push_back(x);
+  }
+  return out;
+}
+
+std::vector<double> jsonList(const json& j, const char* what) {
+  if (!j.is_array()) throw InputError(std::string(what) + " must be an array of numbers");
+  std::vector<double> out;
+  for (const auto& x : j) {
+    if (!x.is_number()) throw InputError(std::string(what) + " must contain numbers only");
+    out.push_back(x.get<double>());
+  }
+  return out;
+}
+
+template <class M>
+json matrix(const M& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json r = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) r.push_back(m(i, j));
+    rows.push_back(r);
+  }
+  return rows;
+}
+template <class V>
+json vector(const V& v) {
+  json a = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+json vec3(const std::array<double, 3>& v) { return json::array({v[0], v[1], v[2]}); }
+
+json conventions() {
+  return {
+      {"q", "base position in world (3), base orientation quaternion x y z w body-to-world (4), joint angles"},
+      {"v", "base linear velocity of the base origin in the base frame (3), base angular velocity in the base frame (3), "
+            "joint rates"},
+      {"equations_of_motion", "mass_matrix * vdot + bias + gravity = S^T tau + sum J_c^T f"},
+      {"bias", "Coriolis and centrifugal terms only (no gravity)"},
+      {"mass_matrix", "includes gear_ratio^2 * rotor_inertia on each joint's diagonal"},
+      {"world", "z up, gravity (0, 0, -9.81) m/s^2"},
+      {"jacobian", "point Jacobians map v to the world-frame velocity of the point"},
+      {"jdot_qdot", "world-frame acceleration of the point when vdot = 0"},
+      {"units", "SI"}};
+}
+
+template <class Robot>
+json evaluate(const std::vector<double>& qin, const std::vector<double>& vin, const std::string& urdf,
+              bool use_reference, json& warnings) {
+  if (static_cast<int>(qin.size()) != Robot::kNq) {
+    throw InputError("q has " + std::to_string(qin.size()) + " numbers, the robot needs nq = " + std::to_string(Robot::kNq));
+  }
+  if (static_cast<int>(vin.size()) != Robot::kNv) {
+    throw InputError("v has " + std::to_string(vin.size()) + " numbers, the robot needs nv = " + std::to_string(Robot::kNv));
+  }
+  typename Robot::ConfigVector q;
+  typename Robot::TangentVector v;
+  for (int k = 0; k < Robot::kNq; ++k) q[k] = qin[static_cast<std::size_t>(k)];
+  for (int k = 0; k < Robot::kNv; ++k) v[k] = vin[static_cast<std::size_t>(k)];
+  if (!q.allFinite() || !v.allFinite()) throw InputError("q and v must be finite numbers");
+  const double qn = q.template segment<4>(3).norm();
+  if (qn < 1e-6) throw InputError("the base quaternion (q[3..6]) is zero");
+  if (std::abs(qn - 1.0) > 1e-9) {
+    warnings.push_back("the base quaternion had norm " + std::to_string(qn) + " and was normalised");
+    q.template segment<4>(3) /= qn;
+  }
+  auto d = std::make_unique<typename Robot::Data>();
+  Robot::updateKinematics(*d, q, v);
+  Robot::computeMassMatrix(*d);
+  Robot::computeBias(*d);
+  Robot::computeGravity(*d);
+  Robot::computeFootKinematics(*d);
+  Robot::computeCenterOfMass(*d);
+  const auto& desc = Robot::kDescription;
+
+  std::unique_ptr<rmpwbc::codegen::ReferenceModel> ref;
+  Eigen::VectorXd qd = q, vd = v;
+  if (use_reference) ref = std::make_unique<rmpwbc::codegen::ReferenceModel>(rmpwbc::codegen::ReferenceModel::fromUrdf(urdf));
+
+  json out;
+  out["robot"] = desc.name;
+  out["model"] = use_reference ? "reference" : "generated";
+  out["nq"] = Robot::kNq;
+  out["nv"] = Robot::kNv;
+  out["q"] = vector(q);
+  out["v"] = vector(v);
+  out["total_mass"] = Robot::kTotalMass;
+  out["conventions"] = conventions();
+  if (use_reference) {
+    out["mass_matrix"] = matrix(ref->massMatrix(qd));
+    out["bias"] = vector(ref->bias(qd, vd));
+    out["gravity"] = vector(ref->gravity(qd));
+  } else {
+    out["mass_matrix"] = matrix(d->mass_matrix);
+    out["bias"] = vector(d->bias);
+    out["gravity"] = vector(d->gravity);
+  }
+  json joints = json::array();
+  for (int b = 1; b < Robot::kNumBodies; ++b) joints.push_back(desc.bodies[static_cast<std::size_t>(b)].joint_name);
+  out["joints"] = joints;
+  json bodies = json::array();
+  for (int b = 0; b < Robot::kNumBodies; ++b) {
+    const auto ub = static_cast<std::size_t>(b);
+    bodies.push_back({{"name", desc.bodies[ub].name},
+                      {"parent", desc.bodies[ub].parent},
+                      {"position", vector(d->body_position[ub])},
+                      {"rotation", matrix(d->body_rotation[ub])},
+                      {"angular_velocity", vector(d->body_angular_velocity[ub])},
+                      {"linear_velocity", vector(d->body_linear_velocity[ub])}});
+  }
+  out["bodies"] = bodies;
+  auto frameJson = [&](int f) {
+    const auto uf = static_cast<std::size_t>(f);
+    const auto& fd = desc.frames[uf];
+    typename Robot::PointJacobian J;
+    Eigen::Vector3d a;
+    Eigen::Vector3d p = d->frame_position[uf];
+    if (use_reference) {
+      const Eigen::Vector3d local(fd.position[0], fd.position[1], fd.position[2]);
+      p = ref->framePosition(qd, f);
+      J = ref->pointJacobian(qd, fd.body, local);
+      a = ref->pointJdotQdot(qd, vd, fd.body, local);
+    } else {
+      Robot::pointJacobian(*d, fd.body, p, J);
+      Robot::pointJdotQdot(*d, fd.body, p, a);
+    }
+    return json{{"name", fd.name}, {"index", f}, {"body", fd.body}, {"body_name", desc.bodies[static_cast<std::size_t>(fd.body)].name},
+                {"position", vector(p)}, {"jacobian", matrix(J)}, {"jdot_qdot", vector(a)}};
+  };
+  json frames = json::array();
+  for (int f = 0; f < Robot::kNumFrames; ++f) frames.push_back(frameJson(f));
+  out["frames"] = frames;
+  json feet = json::array();
+  for (int k = 0; k < Robot::kNumFeet; ++k) feet.push_back(frameJson(Robot::kFootFrames[static_cast<std::size_t>(k)]));
+  out["feet"] = feet;
+  out["foot_radius"] = desc.foot_radius;
+  json capsules = json::array();
+  for (const auto& c : desc.capsules) {
+    auto find = [&](const std::string& n) {
+      for (int f = 0; f < Robot::kNumFrames; ++f) {
+        if (n == desc.frames[static_cast<std::size_t>(f)].name) return frameJson(f);
+      }
+      return json();
+    };
+    capsules.push_back({{"name", c.name}, {"body", c.body}, {"radius", c.radius}, {"p0_body", vec3(c.p0)},
+                        {"p1_body", vec3(c.p1)}, {"p0", find(std::string(c.name) + "_p0")},
+                        {"p1", find(std::string(c.name) + "_p1")}});
+  }
+  out["capsules"] = capsules;
+  if (use_reference) {
+    out["center_of_mass"] = {{"position", vector(ref->centerOfMass(qd))}, {"jacobian", matrix(ref->centerOfMassJacobian(qd))}};
+  } else {
+    out["center_of_mass"] = {{"position", vector(d->com_position)},
+                             {"velocity", vector(d->com_velocity)},
+                             {"jacobian", matrix(d->com_jacobian)}};
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string robot, q_text, v_text;
+  bool have_q = false, have_v = false, use_reference = false, compact = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--q" || a == "--v") {
+      if (i + 1 >= argc) return usage(a + " needs a list of numbers");
+      (a == "--q" ? q_text : v_text) = argv[++i];
+      (a == "--q" ? have_q : have_v) = true;
+    } else if (a == "--reference") {
+      use_reference = true;
+    } else if (a == "--compact") {
+      compact = true;
+    } else if (a == "--help" || a == "-h") {
+      usage("help");
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      return usage("unknown option '" + a + "'");
+    } else if (robot.empty()) {
+      robot = a;
+    } else {
+      return usage("unexpected argument '" + a + "'");
+    }
+  }
+  json warnings = json::array();
+  try {
+    std::vector<double> q, v;
+    if (have_q) {
+      if (robot.empty()) return usage("--q needs a robot name");
+      q = parseList(q_text, "q");
+      if (have_v) v = parseList(v_text, "v");
+    } else {
+      if (have_v) return usage("--v needs --q");
+      json in;
+      try {
+        in = json::parse(std::cin);
+      } catch (const json::parse_error& e) {
+        throw InputError(std::string("stdin is not valid JSON: ") + e.what());
+      }
+      if (!in.is_object()) throw InputError("stdin must be a JSON object {\"robot\", \"q\", \"v\"}");
+      if (!in.contains("robot") || !in["robot"].is_string()) throw InputError("missing \"robot\" (a string)");
+      if (!robot.empty() && robot != in["robot"].get<std::string>()) throw InputError("robot given twice, differently");
+      robot = in["robot"].get<std::string>();
+      if (!in.contains("q")) throw InputError("missing \"q\"");
+      q = jsonList(in["q"], "q");
+      if (in.contains("v")) {
+        v = jsonList(in["v"], "v");
+        have_v = true;
+      }
+    }
+    json out;
+    if (robot == "pat") {
+      if (!have_v) v.assign(static_cast<std::size_t>(rmpwbc::robots::Pat::kNv), 0.0);
+      out = evaluate<rmpwbc::robots::Pat>(q, v, RMPWBC_PAT_URDF, use_reference, warnings);
+    } else if (robot == "mini_cheetah") {
+      if (!have_v) v.assign(static_cast<std::size_t>(rmpwbc::robots::MiniCheetah::kNv), 0.0);
+      out = evaluate<rmpwbc::robots::MiniCheetah>(q, v, RMPWBC_MINI_CHEETAH_URDF, use_reference, warnings);
+    } else {
+      throw InputError("unknown robot '" + robot + "' (known: pat, mini_cheetah)");
+    }
+    out["warnings"] = warnings;
+    for (const auto& w : warnings) std::cerr << "model-eval: warning: " << w.get<std::string>() << "\n";
+    std::cout << (compact ? out.dump() : out.dump(2)) << "\n";
+  } catch (const InputError& e) {
+    std::cerr << "model-eval: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "model-eval: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -38,6 +38,18 @@ if(RMPWBC_SANITIZE)
   target_link_options(rmpwbc_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Adds every subfolder of the calling folder that has a CMakeLists.txt: each such folder is one module, so a new
+# module needs no edit here.
+function(rmpwbc_add_module_folders)
+  file(GLOB _modules LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT _modules)
+  foreach(_module ${_modules})
+    if(IS_DIRECTORY ${_module} AND EXISTS ${_module}/CMakeLists.txt)
+      add_subdirectory(${_module})
+    endif()
+  endforeach()
+endfunction()
+
 # Each part of the tree owns its CMakeLists.txt. Order matters only for the code generator, which must exist
 # before the generated model is requested.
 add_subdirectory(codegen)

@@ -35,13 +35,7 @@ endfunction()
 include(GoogleTest)
 
 # Every subfolder with a CMakeLists.txt is a test area (model, qp, wbc, ...).
-file(GLOB _areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT _areas)
-foreach(_area ${_areas})
-  if(IS_DIRECTORY ${_area} AND EXISTS ${_area}/CMakeLists.txt)
-    add_subdirectory(${_area})
-  endif()
-endforeach()
+rmpwbc_add_module_folders()
 
 # The list of benchmark executables, for scripts/run-benchmarks.sh.
 get_property(_benchmarks GLOBAL PROPERTY RMPWBC_BENCHMARKS)

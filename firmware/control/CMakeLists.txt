@@ -2,3 +2,14 @@
 add_library(rmpwbc_loop_runner INTERFACE)
 add_library(rmpwbc::loop_runner ALIAS rmpwbc_loop_runner)
 target_link_libraries(rmpwbc_loop_runner INTERFACE rmpwbc_options rmpwbc::io)
+
+# The biped locomotion controller (header-only): estimator, gait, TVR, swing, MPC, whole-body control, safety.
+add_library(rmpwbc_locomotion INTERFACE)
+add_library(rmpwbc::locomotion ALIAS rmpwbc_locomotion)
+target_link_libraries(rmpwbc_locomotion INTERFACE rmpwbc_options rmpwbc::io rmpwbc::estimation rmpwbc::safety
+                      rmpwbc::gait rmpwbc::planning rmpwbc::mpc rmpwbc::wbc)
+
+# Start-up: LocomotionConfig from a configuration file.
+add_library(rmpwbc_locomotion_config STATIC locomotion_config_file.cpp)
+add_library(rmpwbc::locomotion_config ALIAS rmpwbc_locomotion_config)
+target_link_libraries(rmpwbc_locomotion_config PUBLIC rmpwbc::locomotion rmpwbc::config)

@@ -1,0 +1,445 @@
+// The whole controller of a point-foot biped, as the paper's Fig. 3 wires it, as one function of plain frames:
+//
+//   sensors -> estimator -> gait state machine -> TVR footstep planner (mid-swing) -> minimum-jerk swing
+//           -> convex MPC (every few ticks) -> whole-body controller (contact, body orientation, body position,
+//              RMP swing leg with collision RMPs, WBIC, inverse dynamics, kinematics-level WBC)
+//           -> joint commands -> safety supervisor -> command frame
+//
+// update(sensors, commands) is what the loop runner calls, on the robot and in the simulator alike. It allocates
+// nothing, makes no system call and has no loop with a run-time bound; the whole controller is a value (copy it to
+// branch an experiment from a saved state). Configuration happens at start-up (setConfig), never on the tick.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "firmware/control/locomotion_config.hpp"
+#include "firmware/estimation/state_estimator.hpp"
+#include "firmware/gait/gait_scheduler.hpp"
+#include "firmware/io/command_frame.hpp"
+#include "firmware/io/sensor_frame.hpp"
+#include "firmware/mpc/convex_mpc.hpp"
+#include "firmware/planning/swing_trajectory.hpp"
+#include "firmware/planning/tvr_planner.hpp"
+#include "firmware/safety/safety_supervisor.hpp"
+#include "firmware/wbc/whole_body_controller.hpp"
+
+namespace rmpwbc::control {
+
+enum class ControllerResult : std::uint8_t { kOk, kWbcFailed, kSafetyStop };
+
+// Everything a log or a plot wants to know about one tick.
+template <int kFeet>
+struct LocomotionStatus {
+  ControllerResult result = ControllerResult::kOk;
+  double time = 0.0;                                  // s
+  gait::PhaseKind phase = gait::PhaseKind::kStand;
+  std::array<bool, kFeet> in_contact{};
+  std::array<Eigen::Vector3d, kFeet> swing_target{};  // the current swing's landing point (world)
+  std::array<Eigen::Vector3d, kFeet> swing_reference{};
+  bool footstep_planned = false;                      // TVR ran this tick
+  bool footstep_clamped = false;                      // ... and the stepping region moved its footstep
+  Eigen::Vector2d unclamped_footstep = Eigen::Vector2d::Zero();
+  mpc::MpcStatus mpc = mpc::MpcStatus::kDisabled;
+  bool mpc_solved = false;                            // the MPC ran this tick
+  std::array<Eigen::Vector3d, kFeet> mpc_force{};
+  std::array<Eigen::Vector3d, kFeet> wbc_force{};
+  double min_collision_distance = 0.0;                // m, over the capsule pairs given to the RMPs
+  int active_collision_rmps = 0;
+  int qp_iterations = 0;
+  double floating_base_residual = 0.0;
+  safety::SafetyState safety = safety::SafetyState::kRunning;
+  safety::FaultReason fault = safety::FaultReason::kNone;
+  std::int64_t swing_count = 0;
+};
+
+template <class Robot, int kMaxCollisionPairs = 4, int kMpcHorizon = 20>
+class BipedLocomotionController {
+ public:
+  static_assert(Robot::kNumFeet == 2, "a biped");
+  static constexpr int kJoints = Robot::kNumJoints;
+  static constexpr int kFeet = 2;
+  using Wbc = wbc::WholeBodyController<Robot, kMaxCollisionPairs>;
+  using Mpc = mpc::ConvexMpc<kMpcHorizon>;
+  using Sensors = io::SensorFrame<kJoints>;
+  using Commands = io::CommandFrame<kJoints>;
+  using Status = LocomotionStatus<kFeet>;
+  using Estimate = estimation::StateEstimate<Robot>;
+
+  BipedLocomotionController() { applyConfig(LocomotionConfig{}); }
+
+  // Start-up only. Returns a message naming the first invalid part, or nullptr when everything was applied.
+  const char* setConfig(const LocomotionConfig& config) { return applyConfig(config); }
+  [[nodiscard]] const LocomotionConfig& config() const { return config_; }
+
+  // Operator commands (stand, step in place, walk, stop), taken on the next tick.
+  void command(const gait::GaitCommand& command) { pending_command_ = command; }
+  // Comparison runs: use this state instead of the estimator's on the next tick (e.g. the simulator's truth).
+  void overrideState(const typename Robot::ConfigVector& q, const typename Robot::TangentVector& v) {
+    override_q_ = q;
+    override_v_ = v;
+    override_pending_ = true;
+  }
+  void resetSafety() { supervisor_.reset(); }
+
+  // One control tick.
+  ControllerResult update(const Sensors& sensors, Commands& commands) {
+    const double t = 1e-9 * static_cast<double>(sensors.timestamp_ns);
+    Status& st = status_;
+    st.time = t;
+    st.footstep_planned = false;
+    st.mpc_solved = false;
+    commands.timestamp_ns = sensors.timestamp_ns;
+
+    if (!started_) start(sensors);
+    const gait::GaitState& gs = gait_.update(t, pending_command_);
+    pending_command_ = gait::GaitCommand{};
+    std::array<bool, kFeet> contact{};
+    for (int f = 0; f < kFeet; ++f) contact[f] = gs.feet[f].in_contact;
+
+    const Estimate& e = estimate(sensors, contact);
+    Wbc::computeModel(data_, e.q, e.v);
+    Robot::computeCenterOfMass(data_);
+
+    updateSwings(gs, t, e);
+    updateMpc(gs, e, st);
+    buildWbcCommand(gs, e, t);
+    wbc_.update(data_, wbc_command_, wbc_output_);
+    const bool wbc_ok = wbc_output_.status.result == Wbc::Result::kOk;
+    writeJointCommands(gs, commands);
+
+    safety::SafetyInputs<kFeet> inputs;
+    inputs.base_height = e.base_position.z();
+    inputs.roll = e.roll;
+    inputs.pitch = e.pitch;
+    for (int f = 0; f < kFeet; ++f) {
+      // Only a fully loaded foot must be on the ground; in transitions the foot may still be lifting or landing.
+      inputs.foot_should_be_in_contact[f] = gs.feet[f].in_contact && gs.feet[f].load_factor >= 1.0;
+      inputs.foot_height[f] = data_.foot_position[f].z();
+    }
+    inputs.controller_ok = wbc_ok;
+    const safety::SafetyState safety = supervisor_.update(sensors, inputs, commands);
+
+    for (int f = 0; f < kFeet; ++f) {
+      st.in_contact[f] = contact[f];
+      st.wbc_force[f] = wbc_output_.reaction_force[f];
+    }
+    st.phase = gs.phase;
+    st.swing_count = gs.swing_count;
+    st.min_collision_distance = wbc_output_.status.min_collision_distance;
+    st.active_collision_rmps = wbc_output_.status.active_collision_pairs;
+    st.qp_iterations = wbc_output_.status.qp_iterations;
+    st.floating_base_residual = wbc_output_.status.floating_base_residual;
+    st.safety = safety;
+    st.fault = supervisor_.status().reason;
+    st.result = safety != safety::SafetyState::kRunning ? ControllerResult::kSafetyStop
+                : wbc_ok                                ? ControllerResult::kOk
+                                                        : ControllerResult::kWbcFailed;
+    return st.result;
+  }
+
+  [[nodiscard]] const Status& status() const { return status_; }
+  [[nodiscard]] const Estimate& stateEstimate() const { return estimate_used_; }
+  [[nodiscard]] const gait::GaitState& gaitState() const { return gait_.state(); }
+  [[nodiscard]] const typename Wbc::Output& wbcOutput() const { return wbc_output_; }
+  [[nodiscard]] const typename Robot::Data& modelData() const { return data_; }
+  [[nodiscard]] const planning::TvrOutput& lastFootstepPlan() const { return tvr_output_; }
+  [[nodiscard]] const Eigen::Vector2d& referencePosition() const { return reference_xy_; }
+
+ private:
+  const char* applyConfig(const LocomotionConfig& c) {
+    if (gait::GaitScheduler::validate(c.gait) != gait::ConfigError::kNone) {
+      return gait::toString(gait::GaitScheduler::validate(c.gait));
+    }
+    if (planning::TvrPlanner::validate(c.tvr) != planning::TvrError::kNone) {
+      return planning::toString(planning::TvrPlanner::validate(c.tvr));
+    }
+    if (!planning::SwingTrajectory::validate(c.swing)) return "invalid swing trajectory parameters";
+    if (!(c.body_height > 0.1 && c.body_height < 1.0)) return "body_height must lie in (0.1, 1.0) m";
+    if (c.mpc_period_ticks < 1) return "mpc_period_ticks must be >= 1";
+    if (c.num_collision_pairs < 0 || c.num_collision_pairs > kMaxCollisionPairs) {
+      return "too many collision pairs for this build";
+    }
+    Wbc probe;
+    if (!probe.setConfig(c.wbc)) return "invalid whole-body controller configuration";
+    Mpc mpc_probe;
+    if (mpc_probe.setParameters(c.mpc, c.srb) != mpc::MpcConfigError::kNone) {
+      return mpc::toString(mpc_probe.setParameters(c.mpc, c.srb));
+    }
+    config_ = c;
+    gait_.reset();
+    gait_.setParameters(c.gait);
+    tvr_.setParameters(c.tvr);
+    for (auto& s : swing_) s.setParameters(c.swing);
+    wbc_.setConfig(c.wbc);
+    mpc_.setParameters(c.mpc, c.srb);
+    estimator_.setSettings(c.estimator);
+    supervisor_.setLimits(c.safety);
+    std::array<double, kJoints> velocity_limits{};
+    for (int j = 0; j < kJoints; ++j) {
+      velocity_limits[j] = c.safety_velocity_margin * Robot::kDescription.bodies[j + 1].velocity_limit;
+    }
+    supervisor_.setJointVelocityLimits(velocity_limits);
+    started_ = false;
+    return nullptr;
+  }
+
+  // First tick: the base height from the legs (both feet on flat ground), or motion capture when present.
+  void start(const Sensors& sensors) {
+    typename Robot::ConfigVector q = Robot::ConfigVector::Zero();
+    q[6] = 1.0;
+    q.template tail<kJoints>() = sensors.joint_position;
+    typename Robot::Data d{};
+    Robot::updateKinematics(d, q, Robot::TangentVector::Zero());
+    Robot::computeFootKinematics(d);
+    const Eigen::Matrix3d R = sensors.imu.orientation.normalized().toRotationMatrix();
+    Eigen::Vector3d base(0.0, 0.0, 0.0);
+    base.z() = -0.5 * ((R * d.foot_position[0]).z() + (R * d.foot_position[1]).z());
+    if (sensors.mocap.valid) base = sensors.mocap.position;
+    estimator_.reset(base);
+    gait_.reset();
+    for (auto& s : swing_) s.reset();
+    mpc_.reset();
+    mpc_forces_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+    ticks_since_mpc_ = config_.mpc_period_ticks;  // solve on the first tick
+    reference_initialized_ = false;
+    ground_height_ = 0.0;
+    was_in_contact_ = {true, true};
+    started_ = true;
+  }
+
+  const Estimate& estimate(const Sensors& sensors, const std::array<bool, kFeet>& contact) {
+    const Estimate& e = estimator_.update(sensors, contact);
+    estimate_used_ = e;
+    if (override_pending_) {
+      estimate_used_.q = override_q_;
+      estimate_used_.v = override_v_;
+      const Eigen::Quaterniond quat(override_q_[6], override_q_[3], override_q_[4], override_q_[5]);
+      estimate_used_.base_rotation = quat.normalized().toRotationMatrix();
+      estimate_used_.base_position = override_q_.template head<3>();
+      estimate_used_.base_velocity = estimate_used_.base_rotation * override_v_.template head<3>();
+      estimate_used_.angular_velocity = override_v_.template segment<3>(3);
+      const Eigen::Matrix3d& R = estimate_used_.base_rotation;
+      estimate_used_.yaw = std::atan2(R(1, 0), R(0, 0));
+      estimate_used_.pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+      estimate_used_.roll = std::atan2(R(2, 1), R(2, 2));
+      if (!sensors.mocap.valid) estimate_used_.planner_com_velocity = estimate_used_.base_velocity;
+      override_pending_ = false;
+    }
+    return estimate_used_;
+  }
+
+  // Lift-off starts a minimum-jerk swing toward a nominal footstep; mid-swing the TVR planner re-targets it.
+  void updateSwings(const gait::GaitState& gs, double t, const Estimate& e) {
+    if (!reference_initialized_) {
+      reference_xy_ = data_.com_position.template head<2>();
+      // The MPC's CoM height: the body-height command plus the CoM's current offset from the base.
+      com_height_command_ = config_.body_height + (data_.com_position.z() - e.base_position.z());
+      ground_height_ = 0.5 * (data_.foot_position[0].z() + data_.foot_position[1].z());
+      reference_initialized_ = true;
+    }
+    // The reference moves with the commanded velocity (stepping in place: it stays).
+    reference_xy_ += config_.estimator.dt * gs.commanded_velocity;
+    for (int f = 0; f < kFeet; ++f) {
+      const bool contact = gs.feet[f].in_contact;
+      if (was_in_contact_[f] && !contact) {
+        const int stance = 1 - f;
+        const double side = f == 0 ? 1.0 : -1.0;
+        // Targets are foot-centre points: the ground is where the stance foot's centre is (one foot radius up),
+        // not z = 0, or every swing ends by driving the foot a radius into the ground before the contact switch.
+        ground_height_ = data_.foot_position[stance].z();
+        Eigen::Vector3d target = data_.foot_position[stance];
+        const double heading = config_.tvr_heading_from_yaw ? e.yaw : 0.0;
+        target.x() -= std::sin(heading) * side * config_.tvr.nominal_step_width;
+        target.y() += std::cos(heading) * side * config_.tvr.nominal_step_width;
+        target.z() = ground_height_;
+        const Eigen::Vector3d liftoff = data_.foot_position[f];
+        swing_[f].start(liftoff, target, t, gs.swing_duration);
+        status_.swing_target[f] = target;
+      }
+      was_in_contact_[f] = contact;
+    }
+    if (gs.footstep_plan_due && gs.phase == gait::PhaseKind::kSwing) {
+      const int f = gait::index(gs.phase_foot);
+      planning::TvrInput in;
+      in.com_position = data_.com_position.template head<2>();
+      // The paper feeds the planner the (low-passed) motion-capture base velocity; the model's CoM velocity is
+      // consistent with the CoM position the planner also gets (the swing leg moves the CoM against the base).
+      in.com_velocity = config_.tvr_model_com_velocity ? Eigen::Vector2d(data_.com_velocity.template head<2>())
+                                                       : Eigen::Vector2d(e.planner_com_velocity.template head<2>());
+      in.com_height = std::max(0.1, data_.com_position.z() - data_.foot_position[1 - f].z());
+      in.stance_foot = data_.foot_position[1 - f].template head<2>();
+      in.swing_foot = gs.phase_foot;
+      in.time_to_switch = gs.time_to_touchdown;
+      in.step_duration = gs.step_duration;
+      in.reference_position = reference_xy_;
+      in.commanded_velocity = gs.commanded_velocity;
+      // The stepping region (forward limits, crossing, keep-out) is a property of the legs, so it turns with the
+      // body; a world-fixed region would let a yawed robot "cross" without knowing it.
+      in.heading = config_.tvr_heading_from_yaw ? e.yaw : 0.0;
+      tvr_.plan(in, tvr_output_);
+      if (tvr_output_.status == planning::TvrStatus::kOk || tvr_output_.num_steps > 0) {
+        const Eigen::Vector3d target(tvr_output_.steps[0].position.x(), tvr_output_.steps[0].position.y(),
+                                     ground_height_);
+        swing_[f].retarget(target, t);
+        status_.swing_target[f] = swing_[f].target();
+        status_.footstep_planned = true;
+        status_.footstep_clamped = tvr_output_.steps[0].clamped;
+        status_.unclamped_footstep = tvr_output_.unclamped_footstep;
+      }
+    }
+  }
+
+  void updateMpc(const gait::GaitState& gs, const Estimate& e, Status& st) {
+    st.mpc = config_.mpc.enabled ? st.mpc : mpc::MpcStatus::kDisabled;
+    if (!config_.mpc.enabled) {
+      mpc_forces_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+      st.mpc_force = mpc_forces_;
+      return;
+    }
+    if (++ticks_since_mpc_ < config_.mpc_period_ticks) {
+      // Between solves, a foot that has left the ground gets no force.
+      for (int f = 0; f < kFeet; ++f) {
+        if (!gs.feet[f].in_contact) mpc_forces_[f].setZero();
+      }
+      st.mpc_force = mpc_forces_;
+      return;
+    }
+    ticks_since_mpc_ = 0;
+    if (!gait_.contactSchedule(config_.mpc.dt, config_.mpc.horizon_steps, schedule_)) return;
+    mpc::SrbState s;
+    s.position = data_.com_position;
+    s.rpy = Eigen::Vector3d(e.roll, e.pitch, e.yaw);
+    s.angular_velocity = e.base_rotation * e.angular_velocity;
+    s.linear_velocity = data_.com_velocity;
+    mpc::MpcCommand c;
+    // x/y carry no weight in the MPC (foot placement steers the CoM), but the reference CoM is where the lever
+    // arms are linearised: the current CoM is a far better point than a fixed one the body sways +-10 cm about.
+    c.position = config_.mpc_reference_at_com ? Eigen::Vector2d(data_.com_position.template head<2>()) : reference_xy_;
+    c.velocity = gs.commanded_velocity;
+    c.height = com_height_command_;
+    c.yaw = 0.0;
+    mpc::MpcFootholds footholds;
+    for (int f = 0; f < kFeet; ++f) {
+      footholds.current[f] = gs.feet[f].in_contact ? data_.foot_position[f] : status_.swing_target[f];
+      footholds.current[f].z() = ground_height_;
+    }
+    // Upcoming footholds from the last plan (alternating feet), so the MPC knows where it will push next.
+    for (int i = 0; i < tvr_output_.num_steps; ++i) {
+      const planning::PlannedStep& p = tvr_output_.steps[i];
+      const int f = gait::index(p.foot);
+      if (footholds.num_planned[f] < mpc::kMaxPlannedFootholds) {
+        footholds.planned[f][footholds.num_planned[f]++] =
+            Eigen::Vector3d(p.position.x(), p.position.y(), ground_height_);
+      }
+    }
+    st.mpc = mpc_.update(s, c, schedule_, footholds, mpc_output_);
+    st.mpc_solved = true;
+    mpc_forces_ = mpc_output_.forces;
+    st.mpc_force = mpc_forces_;
+  }
+
+  void buildWbcCommand(const gait::GaitState& gs, const Estimate& e, double t) {
+    typename Wbc::Command& c = wbc_command_;
+    c = wbc_.defaultCommand();
+    double load_sum = 0.0;
+    Eigen::Vector2d support = Eigen::Vector2d::Zero();
+    for (int f = 0; f < kFeet; ++f) {
+      const gait::FootContact& fc = gs.feet[f];
+      c.in_contact[f] = fc.in_contact;
+      c.reaction_force_mpc[f] = fc.in_contact ? mpc_forces_[f] : Eigen::Vector3d::Zero();
+      // Standing uses the configured bounds; stepping uses the gait's ramped ones.
+      c.normal_force_min[f] = gs.stepping ? fc.min_normal_force : config_.wbc.normal_force_min;
+      c.normal_force_max[f] = gs.stepping ? fc.max_normal_force : config_.wbc.normal_force_max;
+      if (fc.in_contact) {
+        support += fc.load_factor * data_.foot_position[f].template head<2>();
+        load_sum += fc.load_factor;
+      } else {
+        const planning::SwingSample sample = swing_[f].evaluate(t);
+        c.swing_foot[f].position = sample.position;
+        c.swing_foot[f].velocity = sample.velocity;
+        c.swing_foot[f].acceleration = sample.acceleration;
+        status_.swing_reference[f] = sample.position;
+      }
+    }
+    if (load_sum > 0.0) support /= load_sum;
+    // Body orientation: upright, zero yaw.
+    c.body_orientation.rotation.setIdentity();
+    // Body position: the height is servoed; horizontally the base follows the pendulum about the support point
+    // (feed-forward g/h (x - p)), because a point-foot stance cannot hold it elsewhere - foot placement steers it.
+    const double h = std::max(0.1, data_.com_position.z());
+    const Eigen::Vector2d lip_accel = (config_.srb.gravity / h) * (data_.com_position.template head<2>() - support);
+    // Horizontal position gains are small (pat.cfg): the reference sits on the base so only the feed-forward and
+    // a weak pull toward the CoM-over-support posture act.
+    c.body_position.position = e.base_position;
+    // The kinematics-level WBC turns this position error into q_des; pulling the CoM over the support there
+    // fights the fall toward the next foothold that stepping needs, so it is optional (config).
+    if (config_.body_xy_servo_to_support) {
+      c.body_position.position.template head<2>() += support - data_.com_position.template head<2>();
+    }
+    c.body_position.position.z() = config_.body_height;
+    c.body_position.velocity.setZero();
+    c.body_position.velocity.template head<2>() = e.base_velocity.template head<2>();
+    c.body_position.acceleration.template head<2>() = config_.body_lip_feedforward ? lip_accel : Eigen::Vector2d::Zero();
+    // Collision RMPs between the capsules of the configured pairs.
+    c.num_collision_pairs = config_.collision_avoidance ? config_.num_collision_pairs : 0;
+    for (int i = 0; i < c.num_collision_pairs; ++i) {
+      c.collision_pairs[i].capsule_a = config_.collision_pairs[i].first;
+      c.collision_pairs[i].capsule_b = config_.collision_pairs[i].second;
+    }
+  }
+
+  void writeJointCommands(const gait::GaitState& gs, Commands& commands) const {
+    const bool release_swing_pd = config_.collision_avoidance && config_.collision_release_swing_pd &&
+                                  wbc_output_.status.active_collision_pairs > 0;
+    for (int j = 0; j < kJoints; ++j) {
+      const int leg = j / (kJoints / kFeet);
+      const bool swing = !gs.feet[leg].in_contact;
+      io::JointCommand& jc = commands.joints[j];
+      jc.q_des = wbc_output_.q_des[j];
+      jc.qd_des = wbc_output_.qd_des[j];
+      jc.kp = swing ? config_.swing_joint_kp : config_.stance_joint_kp;
+      if (swing && release_swing_pd) jc.kp = 0.0;
+      jc.kd = swing ? config_.swing_joint_kd : config_.stance_joint_kd;
+      jc.tau_ff = wbc_output_.tau[j];
+      jc.enable = true;
+    }
+  }
+
+  LocomotionConfig config_{};
+  gait::GaitScheduler gait_{};
+  planning::TvrPlanner tvr_{};
+  std::array<planning::SwingTrajectory, kFeet> swing_{};
+  Mpc mpc_{};
+  Wbc wbc_{};
+  estimation::StateEstimator<Robot> estimator_{};
+  safety::SafetySupervisor<kJoints, kFeet> supervisor_{};
+
+  typename Robot::Data data_{};
+  Estimate estimate_used_{};
+  typename Wbc::Command wbc_command_{};
+  typename Wbc::Output wbc_output_{};
+  typename Mpc::Schedule schedule_{};
+  typename Mpc::Output mpc_output_{};
+  planning::TvrOutput tvr_output_{};
+  std::array<Eigen::Vector3d, kFeet> mpc_forces_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  Status status_{};
+
+  gait::GaitCommand pending_command_{};
+  typename Robot::ConfigVector override_q_ = Robot::ConfigVector::Zero();
+  typename Robot::TangentVector override_v_ = Robot::TangentVector::Zero();
+  bool override_pending_ = false;
+  bool started_ = false;
+  bool reference_initialized_ = false;
+  std::array<bool, kFeet> was_in_contact_{true, true};
+  Eigen::Vector2d reference_xy_ = Eigen::Vector2d::Zero();
+  double com_height_command_ = 0.35;
+  double ground_height_ = 0.0;  // m, foot-centre height of a foot on the ground (the stance foot's, at lift-off)
+  int ticks_since_mpc_ = 0;
+};
+
+}  // namespace rmpwbc::control

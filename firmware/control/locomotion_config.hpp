@@ -1,0 +1,56 @@
+// Every setting of the biped locomotion controller in one value, with units and defaults. The tuned values for
+// Pat live in sim_host/config/pat.cfg (read by locomotion_config_file.hpp at start-up); these defaults are the
+// data sheet's starting values where it has them.
+#pragma once
+
+#include <array>
+#include <utility>
+
+#include "firmware/estimation/state_estimator.hpp"
+#include "firmware/gait/gait_types.hpp"
+#include "firmware/mpc/convex_mpc.hpp"
+#include "firmware/planning/swing_trajectory.hpp"
+#include "firmware/planning/tvr_planner.hpp"
+#include "firmware/safety/safety_supervisor.hpp"
+#include "firmware/wbc/wbc_config.hpp"
+
+namespace rmpwbc::control {
+
+inline constexpr int kMaxConfiguredCollisionPairs = 8;
+
+struct LocomotionConfig {
+  gait::GaitParameters gait{};
+  planning::TvrParameters tvr{};
+  planning::SwingParameters swing{};
+  mpc::MpcParameters mpc{};
+  mpc::SrbParameters srb{};
+  int mpc_period_ticks = 5;            // control ticks between MPC solves (5 x 2 ms = 10 ms)
+  bool mpc_reference_at_com = false;   // MPC x/y reference (lever-arm linearisation point): current CoM, else fixed
+  bool tvr_model_com_velocity = false; // TVR CoM velocity: the model's (from the estimate), else the planner's
+  bool tvr_heading_from_yaw = false;   // TVR heading frame: the estimated yaw, else the world frame
+  wbc::WbcConfig wbc{};
+  estimation::EstimatorSettings estimator{};
+  safety::SafetyLimits safety{};
+  double safety_velocity_margin = 1.5;  // joint-speed fault at this multiple of the URDF velocity limit
+
+  double body_height = 0.45;           // m, commanded base height (data sheet standing height)
+  // Horizontal body-position task: the LIP feed-forward g/h (CoM - support) as the base's reference acceleration,
+  // and (kinematics level) a position target that puts the CoM over the support point.
+  bool body_lip_feedforward = true;
+  bool body_xy_servo_to_support = true;
+  // Joint-level gains sent to the motors with the kinematics-level WBC's q_des, qd_des (data sheet: 5 / 1.5).
+  double stance_joint_kp = 5.0;        // N m/rad
+  double stance_joint_kd = 1.5;        // N m s/rad
+  double swing_joint_kp = 5.0;
+  double swing_joint_kd = 1.5;
+
+  // Self-collision avoidance: capsule index pairs (Robot::kDescription.capsules) handed to the collision RMPs.
+  bool collision_avoidance = true;
+  // While a collision RMP is active, send the swing leg's joints kp = 0: the kinematics-level q_des only tracks
+  // the swing foot and knows nothing of the other leg, so its joint PD would pull the leg through the RMP's push.
+  bool collision_release_swing_pd = false;
+  int num_collision_pairs = 1;
+  std::array<std::pair<int, int>, kMaxConfiguredCollisionPairs> collision_pairs{{{1, 3}}};  // Pat: shank vs shank
+};
+
+}  // namespace rmpwbc::control

@@ -1,0 +1,20 @@
+// Reads a LocomotionConfig from a configuration file (firmware/config/config_file.hpp format) at start-up.
+// Keys absent from the file keep the defaults of locomotion_config.hpp; unknown keys, malformed numbers and values
+// outside their documented ranges are errors naming the file, line and key. Key names and units: see
+// sim_host/config/pat.cfg, which sets every one of them.
+#pragma once
+
+#include <string>
+
+#include "firmware/config/config_file.hpp"
+#include "firmware/control/locomotion_config.hpp"
+
+namespace rmpwbc::control {
+
+// Overlays the keys of `file` onto `config`. Throws config::ConfigError.
+void readLocomotionConfig(config::ConfigFile& file, LocomotionConfig& config);
+
+// Convenience: defaults overlaid with the file at `path`; every key must be known.
+LocomotionConfig loadLocomotionConfig(const std::string& path);
+
+}  // namespace rmpwbc::control

@@ -1,0 +1,6 @@
+# Closed loop against the ODE simulation: 10 s of stepping in place, and a zero-allocation tick.
+rmpwbc_add_test(test_locomotion_controller SOURCES test_locomotion_controller.cpp
+                LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim)
+# Development probe (not a test): prints a trace of a run; see locomotion_probe.cpp for its arguments.
+add_executable(locomotion_probe locomotion_probe.cpp)
+target_link_libraries(locomotion_probe PRIVATE rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim)

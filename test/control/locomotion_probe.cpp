@@ -1,0 +1,101 @@
+// Development probe: runs the full controller against the ODE simulation and prints a trace. Not a test.
+// usage: locomotion_probe duration step(0/1) truth(0/1) push_force_N config_path push_time
+// env: EVERY=n (trace interval, ticks), ABD / KNEE (initial hip abduction / knee, rad), PUSHX (push along x, N)
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+
+#include "firmware/control/locomotion_config_file.hpp"
+#include "test/control/pat_stepping_scenario.hpp"
+
+using rmpwbc::test::Pat;
+
+int main(int argc, char** argv) {
+  const double duration = argc > 1 ? std::atof(argv[1]) : 3.0;
+  const bool step = argc > 2 ? std::atoi(argv[2]) != 0 : true;
+  const bool truth = argc > 3 ? std::atoi(argv[3]) != 0 : false;
+  const double push = argc > 4 ? std::atof(argv[4]) : 0.0;
+  const char* cfg = argc > 5 ? argv[5] : "sim_host/config/pat.cfg";
+  const double push_time = argc > 6 ? std::atof(argv[6]) : 1.4;
+  rmpwbc::test::StandingPosture posture;
+  if (const char* a = std::getenv("ABD")) posture.abduction = std::atof(a);
+  if (const char* k = std::getenv("KNEE")) posture.knee = std::atof(k);
+  const Pat::ConfigVector q = rmpwbc::test::standingConfiguration(posture);
+  std::printf("initial abduction %.3f hip %.3f knee %.3f base z %.3f\n", q[7], q[8], q[9], q[2]);
+  auto sim = rmpwbc::test::makePatSimulation(q);
+  const double push_x = std::getenv("PUSHX") ? std::atof(std::getenv("PUSHX")) : 0.0;
+  if (push != 0.0 || push_x != 0.0) sim->addBasePush({Eigen::Vector3d(push_x, push, 0), push_time, 0.02});
+  auto controller = std::make_unique<rmpwbc::test::PatController>();
+  const rmpwbc::control::LocomotionConfig config = rmpwbc::control::loadLocomotionConfig(cfg);
+  if (const char* err = controller->setConfig(config)) {
+    std::printf("config error: %s\n", err);
+    return 1;
+  }
+  bool commanded = false;
+  const int every = std::getenv("EVERY") ? std::atoi(std::getenv("EVERY")) : 25;
+  double max_dz = 0.0, max_yaw = 0.0, max_td = 0.0;
+  int touchdowns = 0;
+  std::array<bool, 2> was_contact{true, true};
+  sim->run(*controller, static_cast<std::int64_t>(duration / 0.002), [&](const auto& s, const auto&) {
+    if (truth) controller->overrideState(s.q(), s.v());
+    if (step && !commanded && s.time() > 0.1) {
+      controller->command({rmpwbc::gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+      commanded = true;
+    }
+    const auto& st = controller->status();
+    if (s.time() > 0.5) {
+      max_dz = std::max(max_dz, std::abs(s.q()[2] - config.body_height));
+      max_yaw = std::max(max_yaw, std::abs(rmpwbc::test::trueYaw(s)));
+    }
+    for (int f = 0; f < 2; ++f) {
+      if (!was_contact[f] && st.in_contact[f]) {
+        Pat::Data d{};
+        Pat::updateKinematics(d, s.q(), s.v());
+        Pat::computeFootKinematics(d);
+        const double err = (d.foot_position[f] - st.swing_target[f]).head<2>().norm();
+        max_td = std::max(max_td, err);
+        ++touchdowns;
+        if (std::getenv("TD")) std::printf("touchdown foot %d t=%.3f err %.3f target (%.3f %.3f)\n", f, s.time(), err,
+                                           st.swing_target[f].x(), st.swing_target[f].y());
+      }
+      was_contact[f] = st.in_contact[f];
+    }
+    if (every > 0 && s.tick() % every == 0) {
+      const auto& md = controller->modelData();
+      std::printf("   feet L=(%.3f,%.3f,%.3f) R=(%.3f,%.3f,%.3f) refL=(%.3f,%.3f,%.3f) refR=(%.3f,%.3f,%.3f) com=(%.3f,%.3f,%.3f) vcom=(%.2f,%.2f) wz=%.2f\n",
+                  md.foot_position[0].x(), md.foot_position[0].y(), md.foot_position[0].z(), md.foot_position[1].x(),
+                  md.foot_position[1].y(), md.foot_position[1].z(), st.swing_reference[0].x(), st.swing_reference[0].y(),
+                  st.swing_reference[0].z(), st.swing_reference[1].x(), st.swing_reference[1].y(),
+                  st.swing_reference[1].z(), md.com_position.x(), md.com_position.y(), md.com_position.z(),
+                  md.com_velocity.x(), md.com_velocity.y(), md.body_angular_velocity[0].z());
+      const auto& e = controller->stateEstimate();
+      std::printf("t=%.3f ph=%d z=%.3f(est %.3f) xy=(%.3f,%.3f) rpy=(%.2f,%.2f,%.2f) f=(%.1f,%.1f,%.1f | %.1f,%.1f,%.1f) mpc=(%.1f,%.1f,%.1f | %.1f,%.1f,%.1f) qp=%d res=%.2g safety=%d/%s tau=(%.1f %.1f %.1f %.1f %.1f %.1f) dmin=%.3f\n",
+                  s.time(), static_cast<int>(st.phase), s.q()[2], e.base_position.z(), s.q()[0], s.q()[1], e.roll,
+                  e.pitch, e.yaw, st.wbc_force[0].x(), st.wbc_force[0].y(), st.wbc_force[0].z(), st.wbc_force[1].x(),
+                  st.wbc_force[1].y(), st.wbc_force[1].z(), st.mpc_force[0].x(), st.mpc_force[0].y(),
+                  st.mpc_force[0].z(), st.mpc_force[1].x(), st.mpc_force[1].y(), st.mpc_force[1].z(),
+                  st.qp_iterations, st.floating_base_residual, static_cast<int>(st.safety),
+                  rmpwbc::safety::toString(st.fault), s.lastCommands().joints[0].tau_ff,
+                  s.lastCommands().joints[1].tau_ff, s.lastCommands().joints[2].tau_ff,
+                  s.lastCommands().joints[3].tau_ff, s.lastCommands().joints[4].tau_ff,
+                  s.lastCommands().joints[5].tau_ff, st.min_collision_distance);
+    }
+    if (controller->status().safety != rmpwbc::safety::SafetyState::kRunning && !std::getenv("KEEPGOING")) {
+      std::printf("safety=1/%s at t=%.3f\n", rmpwbc::safety::toString(controller->status().fault), s.time());
+      return false;
+    }
+    return s.q()[2] > 0.15;
+  });
+  const auto& col = sim->selfCollisions();
+  for (int k = 0; k < col.storedEvents(); ++k) {
+    const auto& ev = col.event(k);
+    std::printf("collision t=%.3f..%.3f %s (%d) vs %s (%d) depth %.4f m\n", ev.time, ev.end_time, ev.name_a,
+                ev.capsule_a, ev.name_b, ev.capsule_b, ev.max_penetration);
+  }
+  std::printf("end t=%.3f z=%.3f collisions=%d touchdowns=%d max|dz|=%.3f max|yaw|=%.3f max_td_err=%.3f\n",
+              sim->time(), sim->q()[2], static_cast<int>(sim->selfCollisions().eventCount()), touchdowns, max_dz,
+              max_yaw, max_td);
+  return 0;
+}

@@ -1,0 +1,107 @@
+// Closed-loop tests of the whole biped controller against the ODE simulation (HAL MotorBus, emulated MIT-mode
+// motors, emulated IMU/encoders/mocap, the estimator's state): Pat steps in place and must stay up, at height and
+// heading; and the controller tick allocates nothing while it does.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "firmware/control/locomotion_config_file.hpp"
+#include "test/control/pat_stepping_scenario.hpp"
+#include "test/support/allocation_counter.hpp"
+
+namespace {
+
+using rmpwbc::test::Pat;
+using rmpwbc::test::PatController;
+
+rmpwbc::control::LocomotionConfig tunedConfig() {
+  return rmpwbc::control::loadLocomotionConfig(RMPWBC_SOURCE_DIR "/sim_host/config/pat.cfg");
+}
+
+// Wraps the controller so that only its update() is counted (the simulator and ODE may allocate).
+struct CountingController {
+  PatController* controller = nullptr;
+  std::size_t allocations = 0;
+  std::int64_t ticks = 0;
+  rmpwbc::control::ControllerResult update(const PatController::Sensors& sensors, PatController::Commands& commands) {
+    Eigen::internal::set_is_malloc_allowed(false);
+    rmpwbc::test::AllocationScope scope;
+    const rmpwbc::control::ControllerResult r = controller->update(sensors, commands);
+    allocations += scope.allocations();
+    Eigen::internal::set_is_malloc_allowed(true);
+    ++ticks;
+    return r;
+  }
+};
+
+TEST(LocomotionClosedLoop, TunedConfigurationIsAccepted) {
+  auto controller = std::make_unique<PatController>();
+  EXPECT_EQ(controller->setConfig(tunedConfig()), nullptr);
+}
+
+// 10 s of stepping in place on the estimated state: no fall, no safety stop, height and yaw held, no leg collision.
+TEST(LocomotionClosedLoop, StepsInPlaceTenSecondsOnEstimatedState) {
+  const rmpwbc::control::LocomotionConfig config = tunedConfig();
+  auto sim = rmpwbc::test::makePatSimulation(rmpwbc::test::standingConfiguration({}));
+  auto controller = std::make_unique<PatController>();
+  ASSERT_EQ(controller->setConfig(config), nullptr);
+  bool commanded = false;
+  double max_height_error = 0.0;
+  double max_yaw = 0.0;
+  double fault_time = -1.0;
+  const std::int64_t ticks = static_cast<std::int64_t>(10.0 / 0.002);
+  const std::int64_t done = sim->run(*controller, ticks, [&](const auto& s, const auto&) {
+    if (!commanded && s.time() > 0.1) {
+      controller->command({rmpwbc::gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+      commanded = true;
+    }
+    if (s.time() > 0.5) {
+      max_height_error = std::max(max_height_error, std::abs(s.q()[2] - config.body_height));
+      max_yaw = std::max(max_yaw, std::abs(rmpwbc::test::trueYaw(s)));
+    }
+    if (controller->status().safety != rmpwbc::safety::SafetyState::kRunning) {
+      fault_time = s.time();
+      return false;
+    }
+    return s.q()[2] > 0.2;
+  });
+  EXPECT_EQ(done, ticks) << "stopped at t = " << sim->time() << " s, base z = " << sim->q()[2]
+                         << " m, safety fault: " << rmpwbc::safety::toString(controller->status().fault)
+                         << " (at " << fault_time << " s)";
+  EXPECT_LT(max_height_error, 0.03) << "m, base height vs command " << config.body_height;
+  EXPECT_LT(max_yaw, 0.1) << "rad";
+  EXPECT_EQ(sim->selfCollisions().eventCount(), 0u);
+  EXPECT_GT(controller->status().swing_count, 10);
+}
+
+// The whole tick (estimator, gait, TVR, swing, MPC, WBC, WBIC QP, supervisor) allocates nothing in closed loop,
+// through stand, lift-offs, mid-swing re-plans, MPC solves and touchdowns.
+TEST(LocomotionClosedLoop, TickAllocatesNothing) {
+  if (!rmpwbc::test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable (sanitizers)";
+  auto sim = rmpwbc::test::makePatSimulation(rmpwbc::test::standingConfiguration({}));
+  auto controller = std::make_unique<PatController>();
+  ASSERT_EQ(controller->setConfig(tunedConfig()), nullptr);
+  CountingController counting{controller.get()};
+  bool commanded = false;
+  std::int64_t planned = 0;
+  std::int64_t solved = 0;
+  sim->run(counting, static_cast<std::int64_t>(1.5 / 0.002), [&](const auto& s, const auto&) {
+    if (!commanded && s.time() > 0.1) {
+      controller->command({rmpwbc::gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+      commanded = true;
+    }
+    planned += controller->status().footstep_planned ? 1 : 0;
+    solved += controller->status().mpc_solved ? 1 : 0;
+    return true;  // keep ticking even after a fall: the safe-state path must not allocate either
+  });
+  EXPECT_GT(counting.ticks, 500);
+  EXPECT_GT(planned, 0) << "no TVR plan was exercised";
+  EXPECT_GT(solved, 0) << "no MPC solve was exercised";
+  EXPECT_EQ(counting.allocations, 0u);
+}
+
+}  // namespace

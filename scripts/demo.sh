@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
-# The README's main command (after `make build`): runs the default simulation and says where its results are.
-set -euo pipefail
+# The README's main command (after `make build`): the default demonstration. Pat steps in place under the full
+# controller, then the paper's Fig. 4 push (130 N toward +y for 20 ms during a right swing) under each strategy.
+set -uo pipefail
 build=${1:-build}
 out=${RMPWBC_DEMO_OUT:-out/demo}
+sim="$build/sim_host/app/pat-sim"
 mkdir -p "$out"
-echo "== pat-sim stand: Pat balances in double support and takes a 20 N lateral push for 20 ms at t = 3 s"
-"$build/sim_host/app/pat-sim" stand --duration 10 --push-force 20 --push-direction 90 --push-start 3 --out "$out"
-echo "results: $out/ (stand.csv time series, stand.json summary, stand.svg figure)"
+echo "== 1. stepping in place for 10 s (estimated state, HAL motor bus, emulated MIT-mode motors)"
+"$sim" step --duration 10 --out "$out/step"
+step_rc=$?
+for strategy in baseline no-avoidance proposed; do
+  echo
+  echo "== push 130 N, strategy $strategy"
+  "$sim" push --push-force 130 --strategy "$strategy" --duration 6 --out "$out/push-$strategy"
+done
+echo
+echo "results and figures: $out/ (step/step.svg, push-*/push.svg, push-*/push_feet.svg; CSV time series, JSON summaries)"
+exit $step_rc

@@ -5,6 +5,7 @@
 #include <exception>
 #include <string>
 
+#include "sim_host/app/pat_locomotion_scenarios.hpp"
 #include "sim_host/app/pat_scenarios.hpp"
 
 namespace {
@@ -12,18 +13,25 @@ namespace {
 constexpr const char* kUsage =
     "usage: pat-sim <scenario> [options]\n"
     "scenarios:\n"
+    "  step                  Pat steps in place under the full controller (estimator, gait, TVR, MPC, WBC with\n"
+    "                        RMPs, WBIC) through the HAL motor bus and the emulated MIT-mode motors\n"
+    "  push                  as step, with one push on the base; --strategy baseline|proposed|no-avoidance\n"
     "  stand                 Pat holds a standing equilibrium (placeholder joint-PD + LQR balance controller)\n"
     "options:\n"
     "  --duration <s>        simulated time (default 10)\n"
     "  --seed <n>            run seed (noise streams derive from it; default 1)\n"
     "  --push-force <N>      push on the base centre of mass (default 0: none)\n"
     "  --push-direction <deg> direction in the transverse plane, 0 = forward (+x), 90 = left (+y) (default 90)\n"
-    "  --push-start <s>      (default 3)\n"
+    "  --push-start <s>      (default 2.14 for push: in a right swing; 3 for stand)\n"
     "  --push-duration <s>   (default 0.02)\n"
     "  --height <m>          commanded base height (default 0.45)\n"
     "  --actuation <direct|mit-can>  direct-torque path (default) or motors on the in-process CAN bus\n"
     "  --no-balance          pure joint PD (demonstrates that it topples)\n"
-    "  --out <folder>        write stand.csv, stand.json, stand.svg there\n"
+    "  --config <file>       step/push: controller configuration (default sim_host/config/pat.cfg)\n"
+    "  --strategy <s>        push: baseline (conservative region), proposed (extended region + collision RMPs,\n"
+    "                        default), no-avoidance (extended region, collision RMPs off)\n"
+    "  --true-state          step/push: feed the controller the simulator's true state instead of the estimate\n"
+    "  --out <folder>        write <scenario>.csv, .json, .svg (and <scenario>_feet.svg) there\n"
     "  --help                this text\n";
 
 [[noreturn]] void fail(const std::string& message) {
@@ -46,6 +54,8 @@ int main(int argc, char** argv) {
   std::string scenario;
   std::string out;
   StandScenarioOptions o;
+  LocomotionScenarioOptions lo;
+  bool push_start_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> const char* {
@@ -72,6 +82,7 @@ int main(int argc, char** argv) {
     } else if (a == "--push-start") {
       o.push_start = parseNumber(a, value());
       if (o.push_start < 0.0) fail("--push-start must be >= 0");
+      push_start_given = true;
     } else if (a == "--push-duration") {
       o.push_duration = parseNumber(a, value());
       if (o.push_duration < 0.0) fail("--push-duration must be >= 0");
@@ -85,6 +96,16 @@ int main(int argc, char** argv) {
       else fail("--actuation must be mit-can or direct, got '" + v + "'");
     } else if (a == "--no-balance") {
       o.balance = false;
+    } else if (a == "--config") {
+      lo.config_path = value();
+    } else if (a == "--strategy") {
+      const std::string v = value();
+      if (v == "baseline") lo.strategy = PushStrategy::kBaseline;
+      else if (v == "proposed") lo.strategy = PushStrategy::kProposed;
+      else if (v == "no-avoidance") lo.strategy = PushStrategy::kNoAvoidance;
+      else fail("--strategy must be baseline, proposed or no-avoidance, got '" + v + "'");
+    } else if (a == "--true-state") {
+      lo.true_state = true;
     } else if (a == "--out") {
       out = value();
     } else if (!a.empty() && a[0] == '-') {
@@ -95,7 +116,44 @@ int main(int argc, char** argv) {
       fail("more than one scenario given ('" + scenario + "', '" + a + "')");
     }
   }
-  if (scenario != "stand") fail("unknown scenario '" + scenario + "' (available: stand)");
+  if (scenario.empty()) fail("no scenario given");
+  if (scenario == "step" || scenario == "push") {
+    lo.scenario = scenario;
+    lo.duration = o.duration;
+    lo.seed = o.seed;
+    lo.push_force = o.push_force;
+    lo.push_direction_deg = o.push_direction_deg;
+    if (push_start_given) lo.push_start = o.push_start;
+    lo.push_duration = o.push_duration;
+    if (scenario == "push" && lo.push_force == 0.0) fail("push needs --push-force");
+    try {
+      const LocomotionScenarioResult r = runLocomotionScenario(lo);
+      if (!out.empty()) writeLocomotionOutputs(lo, r, out);
+      std::printf("%s%s%s: %s after %.3f s simulated (%.2f s wall, real-time factor %.1f), %s state\n",
+                  scenario.c_str(), scenario == "push" ? " " : "", scenario == "push" ? toString(lo.strategy) : "",
+                  r.success() ? "recovered" : (r.fallen || r.safety_stop) ? "FAILED" : "collided", r.simulated_time,
+                  r.wall_time, r.real_time_factor, lo.true_state ? "true" : "estimated");
+      if (scenario == "push") {
+        std::printf("  push %.1f N at %.1f deg for %.3f s from t = %.3f s\n", lo.push_force, lo.push_direction_deg,
+                    lo.push_duration, lo.push_start);
+      }
+      if (r.fallen) std::printf("  fell (base below 0.25 m) at %.3f s\n", r.fall_time);
+      if (r.safety_stop) std::printf("  safety stop at %.3f s: %s\n", r.safety_time, r.safety_reason.c_str());
+      std::printf("  touchdowns %zu (crossing steps %d), max touchdown error %.3f m\n", r.touchdowns.size(),
+                  r.crossing_steps, r.max_touchdown_error);
+      std::printf("  max |base height - command| %.3f m, max |yaw| %.3f rad\n", r.max_height_error, r.max_yaw);
+      std::printf("  leg self-collisions %llu (deepest %.4f m, min clearance %.4f m)\n",
+                  static_cast<unsigned long long>(r.self_collisions), r.max_penetration, r.min_capsule_clearance);
+      if (!out.empty()) {
+        std::printf("  wrote %s/%s.{csv,json,svg} and %s_feet.svg\n", out.c_str(), scenario.c_str(), scenario.c_str());
+      }
+      return r.success() ? 0 : 1;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "pat-sim: %s\n", e.what());
+      return 2;
+    }
+  }
+  if (scenario != "stand") fail("unknown scenario '" + scenario + "' (available: step, push, stand)");
   try {
     const StandScenarioResult r = runStandScenario(o);
     if (!out.empty()) writeStandOutputs(o, r, out);

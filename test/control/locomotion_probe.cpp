@@ -8,9 +8,9 @@
 #include <memory>
 
 #include "firmware/control/locomotion_config_file.hpp"
-#include "test/control/pat_stepping_scenario.hpp"
+#include "sim_host/app/pat_stepping_setup.hpp"
 
-using rmpwbc::test::Pat;
+using rmpwbc::sim::Pat;
 
 int main(int argc, char** argv) {
   const double duration = argc > 1 ? std::atof(argv[1]) : 3.0;
@@ -19,15 +19,15 @@ int main(int argc, char** argv) {
   const double push = argc > 4 ? std::atof(argv[4]) : 0.0;
   const char* cfg = argc > 5 ? argv[5] : "sim_host/config/pat.cfg";
   const double push_time = argc > 6 ? std::atof(argv[6]) : 1.4;
-  rmpwbc::test::StandingPosture posture;
+  rmpwbc::sim::StandingPosture posture;
   if (const char* a = std::getenv("ABD")) posture.abduction = std::atof(a);
   if (const char* k = std::getenv("KNEE")) posture.knee = std::atof(k);
-  const Pat::ConfigVector q = rmpwbc::test::standingConfiguration(posture);
+  const Pat::ConfigVector q = rmpwbc::sim::standingConfiguration(posture);
   std::printf("initial abduction %.3f hip %.3f knee %.3f base z %.3f\n", q[7], q[8], q[9], q[2]);
-  auto sim = rmpwbc::test::makePatSimulation(q);
+  auto sim = rmpwbc::sim::makePatSimulation(q);
   const double push_x = std::getenv("PUSHX") ? std::atof(std::getenv("PUSHX")) : 0.0;
   if (push != 0.0 || push_x != 0.0) sim->addBasePush({Eigen::Vector3d(push_x, push, 0), push_time, 0.02});
-  auto controller = std::make_unique<rmpwbc::test::PatController>();
+  auto controller = std::make_unique<rmpwbc::sim::PatController>();
   const rmpwbc::control::LocomotionConfig config = rmpwbc::control::loadLocomotionConfig(cfg);
   if (const char* err = controller->setConfig(config)) {
     std::printf("config error: %s\n", err);
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     const auto& st = controller->status();
     if (s.time() > 0.5) {
       max_dz = std::max(max_dz, std::abs(s.q()[2] - config.body_height));
-      max_yaw = std::max(max_yaw, std::abs(rmpwbc::test::trueYaw(s)));
+      max_yaw = std::max(max_yaw, std::abs(rmpwbc::sim::trueYaw(s)));
     }
     for (int f = 0; f < 2; ++f) {
       if (!was_contact[f] && st.in_contact[f]) {

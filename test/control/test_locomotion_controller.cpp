@@ -10,13 +10,13 @@
 #include <memory>
 
 #include "firmware/control/locomotion_config_file.hpp"
-#include "test/control/pat_stepping_scenario.hpp"
+#include "sim_host/app/pat_stepping_setup.hpp"
 #include "test/support/allocation_counter.hpp"
 
 namespace {
 
-using rmpwbc::test::Pat;
-using rmpwbc::test::PatController;
+using rmpwbc::sim::Pat;
+using rmpwbc::sim::PatController;
 
 rmpwbc::control::LocomotionConfig tunedConfig() {
   return rmpwbc::control::loadLocomotionConfig(RMPWBC_SOURCE_DIR "/sim_host/config/pat.cfg");
@@ -46,7 +46,7 @@ TEST(LocomotionClosedLoop, TunedConfigurationIsAccepted) {
 // 10 s of stepping in place on the estimated state: no fall, no safety stop, height and yaw held, no leg collision.
 TEST(LocomotionClosedLoop, StepsInPlaceTenSecondsOnEstimatedState) {
   const rmpwbc::control::LocomotionConfig config = tunedConfig();
-  auto sim = rmpwbc::test::makePatSimulation(rmpwbc::test::standingConfiguration({}));
+  auto sim = rmpwbc::sim::makePatSimulation(rmpwbc::sim::standingConfiguration({}));
   auto controller = std::make_unique<PatController>();
   ASSERT_EQ(controller->setConfig(config), nullptr);
   bool commanded = false;
@@ -61,7 +61,7 @@ TEST(LocomotionClosedLoop, StepsInPlaceTenSecondsOnEstimatedState) {
     }
     if (s.time() > 0.5) {
       max_height_error = std::max(max_height_error, std::abs(s.q()[2] - config.body_height));
-      max_yaw = std::max(max_yaw, std::abs(rmpwbc::test::trueYaw(s)));
+      max_yaw = std::max(max_yaw, std::abs(rmpwbc::sim::trueYaw(s)));
     }
     if (controller->status().safety != rmpwbc::safety::SafetyState::kRunning) {
       fault_time = s.time();
@@ -82,7 +82,7 @@ TEST(LocomotionClosedLoop, StepsInPlaceTenSecondsOnEstimatedState) {
 // through stand, lift-offs, mid-swing re-plans, MPC solves and touchdowns.
 TEST(LocomotionClosedLoop, TickAllocatesNothing) {
   if (!rmpwbc::test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable (sanitizers)";
-  auto sim = rmpwbc::test::makePatSimulation(rmpwbc::test::standingConfiguration({}));
+  auto sim = rmpwbc::sim::makePatSimulation(rmpwbc::sim::standingConfiguration({}));
   auto controller = std::make_unique<PatController>();
   ASSERT_EQ(controller->setConfig(tunedConfig()), nullptr);
   CountingController counting{controller.get()};

@@ -1,10 +1,11 @@
-// The closed-loop scenario shared by the locomotion tests and the development probe: Pat in the ODE simulation
+// The closed-loop set-up shared by pat-sim's locomotion scenarios, the locomotion tests and the development probe: Pat in the ODE simulation
 // (HAL MotorBus, emulated MIT-mode motors), standing on both feet with the feet under the CoM, then stepping in
 // place under the full controller. One place so that the test and the probe cannot drift apart.
 #pragma once
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 
 #include "firmware/control/biped_locomotion_controller.hpp"
@@ -13,7 +14,7 @@
 #include "sim_host/simulation/mit_bus_actuation.hpp"
 #include "sim_host/simulation/simulation.hpp"
 
-namespace rmpwbc::test {
+namespace rmpwbc::sim {
 
 using Pat = robots::Pat;
 using PatSimulation = sim::Simulation<7, 10, 4, 2>;
@@ -47,8 +48,9 @@ inline Pat::ConfigVector standingConfiguration(const StandingPosture& p) {
   return q;
 }
 
-inline std::unique_ptr<PatSimulation> makePatSimulation(const Pat::ConfigVector& q0) {
+inline std::unique_ptr<PatSimulation> makePatSimulation(const Pat::ConfigVector& q0, std::uint64_t seed = 1) {
   sim::SimulationSettings settings;
+  settings.seed = seed;
   auto actuation = std::make_unique<sim::MitBusActuation<6>>(hal::motor::patJointMapping());
   auto s = std::make_unique<PatSimulation>(Pat::kDescription, settings, std::move(actuation));
   s->reset(q0, Pat::TangentVector::Zero());
@@ -62,4 +64,4 @@ inline double trueYaw(const PatSimulation& s) {
   return std::atan2(R(1, 0), R(0, 0));
 }
 
-}  // namespace rmpwbc::test
+}  // namespace rmpwbc::sim

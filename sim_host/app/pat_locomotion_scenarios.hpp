@@ -1,0 +1,71 @@
+// Pat's locomotion scenarios under the full controller (firmware/control/biped_locomotion_controller.hpp), through
+// the HAL MotorBus and the emulated MIT-mode motors on the in-process CAN bus:
+//   step: stepping in place for the duration;
+//   push: stepping in place with one push on the base (the paper's Fig. 4 experiment), under a strategy:
+//         baseline     - conservative stepping region (no leg crossing), collision RMPs on;
+//         proposed     - extended stepping region (leg crossing allowed), collision RMPs on (the paper's);
+//         no-avoidance - extended stepping region, collision RMPs off.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim_host/simulation/run_recorder.hpp"
+
+namespace rmpwbc::sim {
+
+enum class PushStrategy { kBaseline, kProposed, kNoAvoidance };
+const char* toString(PushStrategy strategy);
+
+struct LocomotionScenarioOptions {
+  std::string scenario = "step";              // "step" or "push"
+  double duration = 10.0;                     // s
+  std::uint64_t seed = 1;
+  std::string config_path = "sim_host/config/pat.cfg";
+  bool true_state = false;                    // feed the controller the simulator's state instead of the estimate
+  double step_start = 0.1;                    // s, when the step-in-place command is given
+  double push_force = 0.0;                    // N
+  double push_direction_deg = 90.0;           // transverse plane: 0 = +x (forward), 90 = +y (left)
+  double push_start = 2.14;                   // s; 2.14 s lies in a right swing (left foot in stance) with pat.cfg
+  double push_duration = 0.02;                // s (paper: 20 ms)
+  PushStrategy strategy = PushStrategy::kProposed;
+};
+
+struct Touchdown {
+  int foot = 0;
+  double time = 0.0;
+  double x = 0.0, y = 0.0;            // m, where the foot landed (world)
+  double target_x = 0.0, target_y = 0.0;
+  bool crossed = false;               // landed across the stance foot (left foot right of the right foot)
+};
+
+struct LocomotionScenarioResult {
+  bool fallen = false;                // base below 0.25 m (the paper's failure criterion)
+  double fall_time = -1.0;
+  bool safety_stop = false;           // the controller's supervisor stopped the robot
+  std::string safety_reason;
+  double safety_time = -1.0;
+  std::vector<Touchdown> touchdowns;
+  int crossing_steps = 0;
+  double max_height_error = 0.0;      // m, true base height vs command, after the first 0.5 s
+  double max_yaw = 0.0;               // rad
+  double max_touchdown_error = 0.0;   // m, horizontal distance of a landing from its planned footstep
+  std::uint64_t self_collisions = 0;  // shank/thigh capsule contacts begun
+  double max_penetration = 0.0;       // m
+  double min_capsule_clearance = 0.0; // m
+  double simulated_time = 0.0;
+  double wall_time = 0.0;
+  double real_time_factor = 0.0;
+  RunRecorder table;                  // one row per control tick
+  [[nodiscard]] bool success() const { return !fallen && !safety_stop && self_collisions == 0; }
+};
+
+// Throws std::runtime_error (or config::ConfigError) on a bad configuration.
+LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& options);
+
+// Writes <folder>/<scenario>.csv, .json, .svg (time series) and <scenario>_feet.svg (top view of the foot paths).
+void writeLocomotionOutputs(const LocomotionScenarioOptions& options, const LocomotionScenarioResult& result,
+                            const std::string& folder);
+
+}  // namespace rmpwbc::sim

@@ -164,11 +164,12 @@ class BipedLocomotionController {
     if (c.num_collision_pairs < 0 || c.num_collision_pairs > kMaxCollisionPairs) {
       return "too many collision pairs for this build";
     }
-    Wbc probe;
-    if (!probe.setConfig(c.wbc)) return "invalid whole-body controller configuration";
-    Mpc mpc_probe;
-    if (mpc_probe.setParameters(c.mpc, c.srb) != mpc::MpcConfigError::kNone) {
-      return mpc::toString(mpc_probe.setParameters(c.mpc, c.srb));
+    // Validated without building a controller or an MPC on the stack (the MPC alone is about 1 MB).
+    if (c.wbc.hierarchy_size < 0 || c.wbc.hierarchy_size > wbc::kMaxHierarchyLevels) {
+      return "invalid whole-body controller configuration (hierarchy size)";
+    }
+    if (const mpc::MpcConfigError e = Mpc::validate(c.mpc, c.srb); e != mpc::MpcConfigError::kNone) {
+      return mpc::toString(e);
     }
     config_ = c;
     gait_.reset();

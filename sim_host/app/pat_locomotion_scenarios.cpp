@@ -48,7 +48,8 @@ const char* toString(PushStrategy strategy) {
 
 LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& o) {
   if (o.scenario != "step" && o.scenario != "push") throw std::runtime_error("unknown scenario '" + o.scenario + "'");
-  control::LocomotionConfig config = control::loadLocomotionConfig(o.config_path);
+  const std::string config_path = o.config_path.empty() ? std::string(RMPWBC_DEFAULT_CONFIG) : o.config_path;
+  control::LocomotionConfig config = control::loadLocomotionConfig(config_path);
   if (o.scenario == "push") {
     config.tvr.region.type = o.strategy == PushStrategy::kBaseline ? planning::SteppingRegionType::kConservative
                                                                     : planning::SteppingRegionType::kExtended;
@@ -56,7 +57,7 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   }
   auto controller = std::make_unique<PatController>();
   if (const char* error = controller->setConfig(config)) {
-    throw std::runtime_error(o.config_path + ": " + error);
+    throw std::runtime_error(config_path + ": " + error);
   }
   auto sim = makePatSimulation(standingConfiguration({}), o.seed);
   if (o.scenario == "push" && o.push_force != 0.0 && o.push_duration > 0.0) {
@@ -155,7 +156,7 @@ void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const Locomotion
   JsonSummary j;
   j.set("scenario", o.scenario);
   j.set("seed", static_cast<long long>(o.seed));
-  j.set("config", o.config_path);
+  j.set("config", o.config_path.empty() ? std::string(RMPWBC_DEFAULT_CONFIG) : o.config_path);
   j.set("state", std::string(o.true_state ? "true" : "estimated"));
   j.set("duration_s", o.duration);
   if (o.scenario == "push") {

@@ -22,7 +22,7 @@ struct LocomotionScenarioOptions {
   std::string scenario = "step";              // "step" or "push"
   double duration = 10.0;                     // s
   std::uint64_t seed = 1;
-  std::string config_path = "sim_host/config/pat.cfg";
+  std::string config_path;                    // empty: the source tree's sim_host/config/pat.cfg
   bool true_state = false;                    // feed the controller the simulator's state instead of the estimate
   double step_start = 0.1;                    // s, when the step-in-place command is given
   double push_force = 0.0;                    // N

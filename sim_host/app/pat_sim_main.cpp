@@ -27,7 +27,7 @@ constexpr const char* kUsage =
     "  --height <m>          commanded base height (default 0.45)\n"
     "  --actuation <direct|mit-can>  direct-torque path (default) or motors on the in-process CAN bus\n"
     "  --no-balance          pure joint PD (demonstrates that it topples)\n"
-    "  --config <file>       step/push: controller configuration (default sim_host/config/pat.cfg)\n"
+    "  --config <file>       step/push: controller configuration (default: the source tree's sim_host/config/pat.cfg)\n"
     "  --strategy <s>        push: baseline (conservative region), proposed (extended region + collision RMPs,\n"
     "                        default), no-avoidance (extended region, collision RMPs off)\n"
     "  --true-state          step/push: feed the controller the simulator's true state instead of the estimate\n"

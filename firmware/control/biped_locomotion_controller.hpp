@@ -110,7 +110,7 @@ class BipedLocomotionController {
     buildWbcCommand(gs, e, t);
     wbc_.update(data_, wbc_command_, wbc_output_);
     const bool wbc_ok = wbc_output_.status.result == Wbc::Result::kOk;
-    writeJointCommands(gs, commands);
+    writeJointCommands(gs, e, commands);
 
     safety::SafetyInputs<kFeet> inputs;
     inputs.base_height = e.base_position.z();
@@ -210,6 +210,7 @@ class BipedLocomotionController {
     reference_initialized_ = false;
     ground_height_ = 0.0;
     was_in_contact_ = {true, true};
+    swing_reference_active_ = {false, false};
     started_ = true;
   }
 
@@ -394,20 +395,40 @@ class BipedLocomotionController {
     }
   }
 
-  void writeJointCommands(const gait::GaitState& gs, Commands& commands) const {
-    const bool release_swing_pd = config_.collision_avoidance && config_.collision_release_swing_pd &&
-                                  wbc_output_.status.active_collision_pairs > 0;
+  void writeJointCommands(const gait::GaitState& gs, const Estimate& e, Commands& commands) {
+    const double h = config_.estimator.dt;
+    const double max_step = config_.wbc.max_joint_position_step;
     for (int j = 0; j < kJoints; ++j) {
       const int leg = j / (kJoints / kFeet);
       const bool swing = !gs.feet[leg].in_contact;
       io::JointCommand& jc = commands.joints[j];
-      jc.q_des = wbc_output_.q_des[j];
-      jc.qd_des = wbc_output_.qd_des[j];
+      const double q = e.q[7 + j];
+      const double qd = e.v[6 + j];
+      if (swing && config_.swing_joint_targets == SwingJointTargets::kAcceleration) {
+        // The swing leg's joint reference integrates the WBC's resolved acceleration (hierarchy + RMPs) from the
+        // state at lift-off; clipped to max_joint_position_step about the measured position so that a blocked
+        // leg cannot wind the reference up.
+        if (!swing_reference_active_[leg]) {
+          joint_reference_q_[j] = q;
+          joint_reference_qd_[j] = qd;
+        }
+        joint_reference_qd_[j] += h * wbc_output_.qdd[6 + j];
+        joint_reference_q_[j] += h * joint_reference_qd_[j];
+        joint_reference_q_[j] = std::clamp(joint_reference_q_[j], q - max_step, q + max_step);
+        jc.q_des = joint_reference_q_[j];
+        jc.qd_des = joint_reference_qd_[j];
+      } else {
+        jc.q_des = wbc_output_.q_des[j];
+        jc.qd_des = wbc_output_.qd_des[j];
+      }
       jc.kp = swing ? config_.swing_joint_kp : config_.stance_joint_kp;
-      if (swing && release_swing_pd) jc.kp = 0.0;
       jc.kd = swing ? config_.swing_joint_kd : config_.stance_joint_kd;
       jc.tau_ff = wbc_output_.tau[j];
       jc.enable = true;
+    }
+    for (int f = 0; f < kFeet; ++f) {
+      swing_reference_active_[f] =
+          !gs.feet[f].in_contact && config_.swing_joint_targets == SwingJointTargets::kAcceleration;
     }
   }
 
@@ -437,6 +458,10 @@ class BipedLocomotionController {
   bool started_ = false;
   bool reference_initialized_ = false;
   std::array<bool, kFeet> was_in_contact_{true, true};
+  // Swing legs' joint references (SwingJointTargets::kAcceleration): integrated from lift-off.
+  std::array<bool, kFeet> swing_reference_active_{false, false};
+  std::array<double, kJoints> joint_reference_q_{};
+  std::array<double, kJoints> joint_reference_qd_{};
   Eigen::Vector2d reference_xy_ = Eigen::Vector2d::Zero();
   double com_height_command_ = 0.35;
   double ground_height_ = 0.0;  // m, foot-centre height of a foot on the ground (the stance foot's, at lift-off)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <utility>
 
 #include "firmware/estimation/state_estimator.hpp"
@@ -17,6 +18,8 @@
 namespace rmpwbc::control {
 
 inline constexpr int kMaxConfiguredCollisionPairs = 8;
+
+enum class SwingJointTargets : std::uint8_t { kKinematics, kAcceleration };
 
 struct LocomotionConfig {
   gait::GaitParameters gait{};
@@ -44,11 +47,18 @@ struct LocomotionConfig {
   double swing_joint_kp = 5.0;
   double swing_joint_kd = 1.5;
 
+  // Where the swing leg's joint targets q_des, qd_des come from.
+  //  kKinematics: the kinematics-level WBC (with wbc.kinematic_swing_foot_task, the swing foot's reference path).
+  //    Accurate foot placement (the paper's hardware set-up), but the joint PD then pulls the foot along the
+  //    reference path and knows nothing of the other leg: it overrides the collision RMPs.
+  //  kAcceleration: a joint reference integrated, from the state at lift-off, from the WBC's resolved
+  //    acceleration (hierarchy, attractor and collision RMPs): qd_r += h qdd, q_r += h qd_r (h = estimator.dt),
+  //    q_r kept within wbc.max_joint_position_step of the measured position. The joint servo then tracks the
+  //    motion the RMPs decide instead of the reference path: what collision avoidance needs.
+  SwingJointTargets swing_joint_targets = SwingJointTargets::kKinematics;
+
   // Self-collision avoidance: capsule index pairs (Robot::kDescription.capsules) handed to the collision RMPs.
   bool collision_avoidance = true;
-  // While a collision RMP is active, send the swing leg's joints kp = 0: the kinematics-level q_des only tracks
-  // the swing foot and knows nothing of the other leg, so its joint PD would pull the leg through the RMP's push.
-  bool collision_release_swing_pd = false;
   int num_collision_pairs = 1;
   std::array<std::pair<int, int>, kMaxConfiguredCollisionPairs> collision_pairs{{{1, 3}}};  // Pat: shank vs shank
 };

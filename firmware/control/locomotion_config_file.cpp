@@ -45,7 +45,9 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
   c.tvr.region.conservative_min_width =
       f.getDouble("tvr.conservative_min_width", c.tvr.region.conservative_min_width, 0.0, 2.0);
   c.tvr.region.max_crossing = f.getDouble("tvr.max_crossing", c.tvr.region.max_crossing, 0.0, 2.0);
-  c.tvr.region.min_foot_distance = f.getDouble("tvr.min_foot_distance", c.tvr.region.min_foot_distance, 0.0, 2.0);
+  c.tvr.region.side_by_side_min_width =
+      f.getDouble("tvr.side_by_side_min_width", c.tvr.region.side_by_side_min_width, 0.0, 2.0);
+  c.tvr.region.crossing_clearance = f.getDouble("tvr.crossing_clearance", c.tvr.region.crossing_clearance, 0.0, 2.0);
   c.tvr_model_com_velocity = f.getBool("tvr.model_com_velocity", c.tvr_model_com_velocity);
   c.tvr_heading_from_yaw = f.getBool("tvr.heading_from_yaw", c.tvr_heading_from_yaw);
   // [swing]
@@ -92,7 +94,6 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
     c.collision_pairs[2] = {0, 3};
     c.collision_pairs[3] = {0, 2};
   }
-  c.collision_release_swing_pd = f.getBool("collision.release_swing_pd", c.collision_release_swing_pd);
   r.kp = f.getDouble("collision.kp", r.kp, 0.0, 1e5);
   r.lp = f.getDouble("collision.lp", r.lp, 1e-6, 10.0);
   r.kd = f.getDouble("collision.kd", r.kd, 0.0, 1e5);
@@ -108,6 +109,12 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
   c.stance_joint_kd = f.getDouble("joints.stance_kd", c.stance_joint_kd, 0.0, 5.0);
   c.swing_joint_kp = f.getDouble("joints.swing_kp", c.swing_joint_kp, 0.0, 500.0);
   c.swing_joint_kd = f.getDouble("joints.swing_kd", c.swing_joint_kd, 0.0, 5.0);
+  c.swing_joint_targets =
+      f.getChoice("joints.swing_targets",
+                  c.swing_joint_targets == SwingJointTargets::kAcceleration ? "acceleration" : "kinematics",
+                  {"kinematics", "acceleration"}) == "acceleration"
+          ? SwingJointTargets::kAcceleration
+          : SwingJointTargets::kKinematics;
   // [body]
   c.body_height = f.getDouble("body.height", c.body_height, 0.1, 1.0);
   c.body_lip_feedforward = f.getBool("body.lip_feedforward", c.body_lip_feedforward);

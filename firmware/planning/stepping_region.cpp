@@ -24,15 +24,16 @@ double sideOf(gait::Foot swing_foot) { return swing_foot == gait::Foot::kLeft ? 
 
 RegionError validate(const SteppingRegionParameters& p) {
   for (double x : {p.min_forward, p.max_forward, p.max_outward, p.conservative_min_width, p.max_crossing,
-                   p.min_foot_distance}) {
+                   p.side_by_side_min_width, p.crossing_clearance}) {
     if (!std::isfinite(x)) return RegionError::kNonFinite;
   }
   if (!(p.min_forward < p.max_forward)) return RegionError::kBadForwardLimits;
   if (p.conservative_min_width < 0.0 || !(p.conservative_min_width < p.max_outward) || p.max_crossing < 0.0) {
     return RegionError::kBadLateralLimits;
   }
-  // The keep-out disc must fit inside the box laterally so that pushing a point out along y stays admissible.
-  if (p.min_foot_distance < 0.0 || p.min_foot_distance > p.max_crossing || p.min_foot_distance > p.max_outward) {
+  // The keep-out rectangle's edges must lie inside the box, so that pushing a point across one stays admissible.
+  if (p.side_by_side_min_width < 0.0 || p.side_by_side_min_width > p.max_outward || p.crossing_clearance < 0.0 ||
+      p.crossing_clearance > p.max_forward || p.crossing_clearance > -p.min_forward) {
     return RegionError::kBadKeepOut;
   }
   return RegionError::kNone;
@@ -46,12 +47,18 @@ bool clampToSteppingRegion(const SteppingRegionParameters& p, gait::Foot swing_f
   const Eigen::Vector2d original = offset;
   offset.x() = std::clamp(offset.x(), p.min_forward, p.max_forward);
   offset.y() = std::clamp(offset.y(), lo, hi);
-  if (p.type == SteppingRegionType::kExtended && offset.norm() < p.min_foot_distance) {
-    // Leave x alone and move out of the disc laterally, keeping the side the plan asked for (own side on a tie).
-    const double x = std::min(std::abs(offset.x()), p.min_foot_distance);
-    const double y = std::sqrt(std::max(0.0, p.min_foot_distance * p.min_foot_distance - x * x));
-    const double sign = offset.y() > 0.0 ? 1.0 : (offset.y() < 0.0 ? -1.0 : side);
-    offset.y() = sign * y;
+  if (p.type == SteppingRegionType::kExtended) {
+    // In the keep-out rectangle: leave it across the nearer edge (lateral, or fore-aft keeping the plan's side).
+    const double own = side * offset.y();  // lateral offset to the swing foot's own side
+    const double lateral_move = p.side_by_side_min_width - own;
+    const double fore_aft_move = p.crossing_clearance - std::abs(offset.x());
+    if (lateral_move > 0.0 && fore_aft_move > 0.0) {
+      if (lateral_move <= fore_aft_move) {
+        offset.y() = side * p.side_by_side_min_width;
+      } else {
+        offset.x() = offset.x() < 0.0 ? -p.crossing_clearance : p.crossing_clearance;
+      }
+    }
   }
   return offset != original;
 }
@@ -63,7 +70,10 @@ bool inSteppingRegion(const SteppingRegionParameters& p, gait::Foot swing_foot, 
   lateralLimits(p, sideOf(swing_foot), lo, hi);
   if (offset.x() < p.min_forward - tolerance || offset.x() > p.max_forward + tolerance) return false;
   if (offset.y() < lo - tolerance || offset.y() > hi + tolerance) return false;
-  if (p.type == SteppingRegionType::kExtended && offset.norm() < p.min_foot_distance - tolerance) return false;
+  if (p.type == SteppingRegionType::kExtended && sideOf(swing_foot) * offset.y() < p.side_by_side_min_width - tolerance &&
+      std::abs(offset.x()) < p.crossing_clearance - tolerance) {
+    return false;
+  }
   return true;
 }
 

@@ -1,6 +1,8 @@
 # Closed loop against the ODE simulation: 10 s of stepping in place, and a zero-allocation tick.
 rmpwbc_add_test(test_locomotion_controller SOURCES test_locomotion_controller.cpp
-                LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim)
+                LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim LABELS control)
 # Development probe (not a test): prints a trace of a run; see locomotion_probe.cpp for its arguments.
 add_executable(locomotion_probe locomotion_probe.cpp)
 target_link_libraries(locomotion_probe PRIVATE rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim)
+# The paper's Fig. 4(b) push in closed loop: baseline falls, no-avoidance collides, proposed crosses safely.
+rmpwbc_add_test(test_push_recovery SOURCES test_push_recovery.cpp LIBS rmpwbc::pat_scenarios LABELS control)

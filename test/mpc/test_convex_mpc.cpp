@@ -99,6 +99,8 @@ PushResult runPush(const PushCase& c, bool check_forces) {
   LocomotionLoop loop;
   planning::TvrParameters tvr;
   tvr.region.type = c.region;
+  // A single rigid body has no shanks that could pass through each other: no fore-aft offset for crossing steps.
+  tvr.region.crossing_clearance = 0.0;
   EXPECT_EQ(loop.planner.setParameters(tvr), planning::TvrError::kNone);
   const double mu = loop.mpc->parameters().friction;
   PushResult r;

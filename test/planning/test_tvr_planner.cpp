@@ -3,6 +3,7 @@
 // simulation over many steps in position and velocity modes, in both stepping regions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -30,7 +31,8 @@ TvrParameters pureTvr() {
   p.region.max_forward = 1e3;
   p.region.max_outward = 1e3;
   p.region.max_crossing = 1e3;
-  p.region.min_foot_distance = 0.0;
+  p.region.side_by_side_min_width = 0.0;
+  p.region.crossing_clearance = 0.0;
   return p;
 }
 
@@ -164,8 +166,61 @@ TEST(SteppingRegion, ClampIsAProjectionOntoTheRegion) {
   bad.min_forward = 0.3;
   EXPECT_EQ(validate(bad), RegionError::kBadForwardLimits);
   bad = SteppingRegionParameters{};
-  bad.min_foot_distance = 0.5;
+  bad.side_by_side_min_width = 0.5;
   EXPECT_EQ(validate(bad), RegionError::kBadKeepOut);
+  bad = SteppingRegionParameters{};
+  bad.crossing_clearance = 0.3;
+  EXPECT_EQ(validate(bad), RegionError::kBadKeepOut);
+}
+
+// The clamp is the Euclidean projection onto the (non-convex) extended region: no admissible point of a fine grid
+// is nearer to the planned footstep than the clamped one (up to the grid's half-diagonal).
+TEST(SteppingRegion, ExtendedClampIsTheNearestAdmissiblePoint) {
+  const std::uint64_t seed = 4242;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  SteppingRegionParameters p;
+  p.type = SteppingRegionType::kExtended;
+  ASSERT_EQ(validate(p), RegionError::kNone);
+  constexpr double kStep = 0.002;
+  const double slack = kStep * std::sqrt(0.5) + 1e-12;
+  for (int i = 0; i < 200; ++i) {
+    const Foot foot = i % 2 == 0 ? Foot::kLeft : Foot::kRight;
+    const Eigen::Vector2d planned(u(rng), u(rng));
+    Eigen::Vector2d clamped = planned;
+    clampToSteppingRegion(p, foot, clamped);
+    const double d_clamp = (clamped - planned).norm();
+    double d_best = 1e9;
+    for (double x = p.min_forward; x <= p.max_forward + 1e-12; x += kStep) {
+      for (double y = -0.45; y <= 0.45 + 1e-12; y += kStep) {
+        const Eigen::Vector2d c(x, y);
+        if (inSteppingRegion(p, foot, c, 0.0)) d_best = std::min(d_best, (c - planned).norm());
+      }
+    }
+    EXPECT_LE(d_clamp, d_best + slack) << "planned " << planned.transpose() << " clamped " << clamped.transpose();
+  }
+}
+
+// A crossing footstep beside the stance foot is moved ahead of or behind it by the crossing clearance.
+TEST(SteppingRegion, CrossingStepsLandAheadOrBehindTheStanceFoot) {
+  SteppingRegionParameters p;
+  p.type = SteppingRegionType::kExtended;
+  Eigen::Vector2d offset(-0.01, -0.10);  // a left swing crossing 10 cm to the right, 1 cm behind
+  EXPECT_TRUE(clampToSteppingRegion(p, Foot::kLeft, offset));
+  EXPECT_DOUBLE_EQ(offset.x(), -p.crossing_clearance);
+  EXPECT_DOUBLE_EQ(offset.y(), -0.10);
+  offset = Eigen::Vector2d(0.0, 0.10);  // a right swing crossing to the left, level with the stance foot: forward
+  EXPECT_TRUE(clampToSteppingRegion(p, Foot::kRight, offset));
+  EXPECT_DOUBLE_EQ(offset.x(), p.crossing_clearance);
+  offset = Eigen::Vector2d(0.0, 0.07);  // a left swing slightly too close side by side: pushed out laterally
+  EXPECT_TRUE(clampToSteppingRegion(p, Foot::kLeft, offset));
+  EXPECT_DOUBLE_EQ(offset.x(), 0.0);
+  EXPECT_DOUBLE_EQ(offset.y(), p.side_by_side_min_width);
+  SteppingRegionParameters conservative;
+  offset = Eigen::Vector2d(0.0, 0.10);  // the baseline never crosses: back to its own side
+  EXPECT_TRUE(clampToSteppingRegion(conservative, Foot::kRight, offset));
+  EXPECT_DOUBLE_EQ(offset.y(), -conservative.conservative_min_width);
 }
 
 struct ClosedLoopResult {

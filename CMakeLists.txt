@@ -31,9 +31,12 @@ target_include_directories(rmpwbc_options INTERFACE ${PROJECT_SOURCE_DIR})
 # Fixed-size Eigen objects live inside std::array and plain structs; C++17 aligned new covers heap cases at start-up.
 target_compile_definitions(rmpwbc_options INTERFACE EIGEN_MPL2_ONLY)
 if(RMPWBC_NATIVE)
-  # GCC 12 reports -Wmaybe-uninitialized inside Eigen's AVX-512 packet code (the `__Y = __Y` idiom of its
-  # intrinsics headers) at the point where it is inlined into our code, which -isystem does not silence.
-  target_compile_options(rmpwbc_options INTERFACE -march=native $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  # With AVX-512, GCC 12 reports -Wmaybe-uninitialized (the `__Y = __Y` idiom of its intrinsics headers) and
+  # -Warray-bounds / -Wstringop-overflow (512-bit loads of 3-vectors on paths Eigen never takes) inside Eigen's
+  # packet code, at the point where it is inlined into ours, which -isystem does not silence. The portable build
+  # (the default, and CI's) keeps them as errors.
+  target_compile_options(rmpwbc_options INTERFACE -march=native
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow>)
 endif()
 if(RMPWBC_SANITIZE)
   target_compile_options(rmpwbc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)

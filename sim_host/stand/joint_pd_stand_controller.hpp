@@ -69,7 +69,9 @@ class JointPdStandController {
     double q_rotation = 1.0 / (0.05 * 0.05);
     double q_linear_velocity = 1.0 / (0.1 * 0.1);
     double q_angular_velocity = 1.0 / (0.5 * 0.5);
-    double r_torque = 1.0 / (3.0 * 3.0);
+    // 1 N m, not more: with 3 N m the gains turn the first ticks' sensor noise into a kick that topples the robot
+    // for 2 of seeds 1-10 (pat-sim stand --push-force 20 --seed 3 fell at 0.38 s); with 1 N m all ten stand.
+    double r_torque = 1.0 / (1.0 * 1.0);
     JointVector effort_limit = JointVector::Constant(1e9);  // N m, clamp of the feed-forward
     // Orientation filter: the IMU attitude is blended into a gyro-propagated estimate with this time constant (s),
     // which averages the attitude output's white noise; 0 uses the raw attitude.

@@ -41,8 +41,8 @@ TEST(PatStand, Stands10sWithin1cmAndSurvivesA20NLateralPush) {
 }
 
 TEST(PatStand, SurvivesThe20NPushFromTheOtherSideAndOtherSeeds) {
-  // Seed 3 topples (the placeholder is fragile against the IMU attitude noise: sim_host/README.md, open issues).
-  for (std::uint64_t seed : {2u, 4u}) {
+  // Seeds 3 and 10 toppled with a 3 N m torque weight in the LQR; all of 1-10 stand with 1 N m.
+  for (std::uint64_t seed : {2u, 3u, 4u, 10u}) {
     StandScenarioOptions o;
     o.duration = 5.0;
     o.seed = seed;

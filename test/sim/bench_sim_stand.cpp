@@ -12,13 +12,17 @@ void runStand(benchmark::State& state, rmpwbc::sim::PatActuation actuation) {
   o.record = false;
   o.actuation = actuation;
   double simulated = 0.0, wall = 0.0;
+  bool fell = false;
   for (auto _ : state) {
     const auto r = rmpwbc::sim::runStandScenario(o);
     simulated += r.simulated_time;
     wall += r.wall_time;
+    fell = fell || r.fallen;
     benchmark::DoNotOptimize(r.final_base_height);
   }
   state.counters["rtf"] = wall > 0.0 ? simulated / wall : 0.0;
+  // A run that fell stops early and measures something else (the MIT-CAN stand does: sim_host/README.md).
+  if (fell) state.SkipWithError("the robot fell");
 }
 
 void BM_StandDirect(benchmark::State& state) { runStand(state, rmpwbc::sim::PatActuation::kDirect); }

@@ -49,7 +49,7 @@ const char* toString(PushStrategy strategy) {
 LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& o) {
   if (o.scenario != "step" && o.scenario != "push") throw std::runtime_error("unknown scenario '" + o.scenario + "'");
   const std::string config_path = o.config_path.empty() ? std::string(RMPWBC_DEFAULT_CONFIG) : o.config_path;
-  control::LocomotionConfig config = control::loadLocomotionConfig(config_path);
+  control::LocomotionConfig config = o.config ? *o.config : control::loadLocomotionConfig(config_path);
   if (o.scenario == "push") {
     config.tvr.region.type = o.strategy == PushStrategy::kBaseline ? planning::SteppingRegionType::kConservative
                                                                     : planning::SteppingRegionType::kExtended;

@@ -8,9 +8,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "firmware/control/locomotion_config.hpp"
 #include "sim_host/simulation/run_recorder.hpp"
 
 namespace rmpwbc::sim {
@@ -23,6 +25,9 @@ struct LocomotionScenarioOptions {
   double duration = 10.0;                     // s
   std::uint64_t seed = 1;
   std::string config_path;                    // empty: the source tree's sim_host/config/pat.cfg
+  // If set, used instead of reading config_path (config_path then only names it): a sweep reads the file once, so
+  // an edit during a long sweep cannot change its later trials.
+  std::optional<control::LocomotionConfig> config;
   bool true_state = false;                    // feed the controller the simulator's state instead of the estimate
   double step_start = 0.1;                    // s, when the step-in-place command is given
   double push_force = 0.0;                    // N

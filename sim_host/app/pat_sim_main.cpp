@@ -1,22 +1,33 @@
 // pat-sim: run Pat's simulation scenarios from the command line. See --help.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "sim_host/app/pat_locomotion_scenarios.hpp"
+#include "sim_host/app/pat_push_sweep.hpp"
+#include "sim_host/app/pat_push_sweep_outputs.hpp"
 #include "sim_host/app/pat_scenarios.hpp"
+#include "sim_host/app/progress_line.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: pat-sim <scenario> [options]\n"
+    "       pat-sim sweep [sweep options]\n"
     "scenarios:\n"
     "  step                  Pat steps in place under the full controller (estimator, gait, TVR, MPC, WBC with\n"
     "                        RMPs, WBIC) through the HAL motor bus and the emulated MIT-mode motors\n"
     "  push                  as step, with one push on the base; --strategy baseline|proposed|no-avoidance\n"
     "  stand                 Pat holds a standing equilibrium (placeholder joint-PD + LQR balance controller)\n"
+    "  sweep                 the paper's push-recovery experiment (Table I, Fig. 4(c)): one push run per force,\n"
+    "                        direction, instant, strategy and seed; writes sweep.csv, .json, .svg, prints Table I\n"
     "options:\n"
     "  --duration <s>        simulated time (default 10)\n"
     "  --seed <n>            run seed (noise streams derive from it; default 1)\n"
@@ -32,12 +43,30 @@ constexpr const char* kUsage =
     "                        default), no-avoidance (extended region, collision RMPs off)\n"
     "  --true-state          step/push: feed the controller the simulator's true state instead of the estimate\n"
     "  --out <folder>        write <scenario>.csv, .json, .svg (and <scenario>_feet.svg) there\n"
-    "  --help                this text\n";
+    "  --help                this text\n"
+    "sweep options (pat-sim sweep ...):\n"
+    "  --forces <a:b:step>   push forces in N, or one value (default 10:100:10)\n"
+    "  --directions <a:b:step> push directions in deg, 0 = forward, 90 = left (default 0:315:45)\n"
+    "  --instants <list>     of T1,T2,T3,T4 in the first gait cycle after 2 s: T1/T3 middle of the double stance\n"
+    "                        before the right/left swing, T2/T4 middle of the right/left swing (default all four)\n"
+    "  --strategies <list>   of baseline,proposed,no-avoidance (default baseline,proposed)\n"
+    "  --seeds <n>           seeds 1..n per push (default 1); seed k is pat-sim push --seed k\n"
+    "  --threads <n>         worker threads (default: the hardware's thread count)\n"
+    "  --out <folder>        where sweep.csv, sweep.json, sweep.svg go (default out/sweep)\n"
+    "  --config <file>       controller configuration (default: the source tree's sim_host/config/pat.cfg)\n"
+    "  --true-state          feed the controller the simulator's true state\n"
+    "  every push lasts 0.02 s; a trial fails when the base drops below 0.25 m, the legs collide or the safety\n"
+    "  supervisor stops within 3 s after the push. Exit code 0 when the sweep ran (failed trials are data), 2 on\n"
+    "  bad input\n";
 
 [[noreturn]] void fail(const std::string& message) {
   std::fprintf(stderr, "pat-sim: %s\n(run pat-sim --help for usage)\n", message.c_str());
   std::exit(2);
 }
+
+unsigned defaultThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+void printUsage() { std::fputs(kUsage, stdout); }
 
 double parseNumber(const std::string& flag, const char* text) {
   char* end = nullptr;
@@ -46,11 +75,92 @@ double parseNumber(const std::string& flag, const char* text) {
   return v;
 }
 
+// pat-sim sweep [options]: the paper's push-recovery experiment.
+int runSweep(int argc, char** argv) {
+  using namespace rmpwbc::sim;
+  PushSweep sweep;
+  std::string out = "out/sweep";
+  int threads = static_cast<int>(std::min(defaultThreads(), 1024u));
+  try {
+    for (int i = 2; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto value = [&]() -> std::string {
+        if (i + 1 >= argc) fail("flag " + a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        printUsage();
+        return 0;
+      } else if (a == "--forces") {
+        sweep.forces = parseValueRange(a, value());
+      } else if (a == "--directions") {
+        sweep.directions_deg = parseValueRange(a, value());
+      } else if (a == "--instants") {
+        sweep.instants = parsePushInstants(a, value());
+      } else if (a == "--strategies") {
+        sweep.strategies = parsePushStrategies(a, value());
+      } else if (a == "--seeds") {
+        sweep.seeds = parseCount(a, value(), 100000);
+      } else if (a == "--threads") {
+        threads = parseCount(a, value(), 1024);
+      } else if (a == "--out") {
+        out = value();
+        if (out.empty()) fail("--out needs a folder");
+      } else if (a == "--config") {
+        sweep.config_path = value();
+      } else if (a == "--true-state") {
+        sweep.true_state = true;
+      } else {
+        fail("sweep: unknown flag or argument '" + a + "'");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    fail(e.what());
+  }
+  PushSweepPlan plan;
+  try {
+    plan = planPushSweep(sweep);
+    // Fail on an unusable output folder now, not after the sweep has run.
+    std::filesystem::create_directories(out);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+
+  std::printf("sweep: %zu trials = %zu forces x %zu directions x %zu instants x %zu strategies x %d seed%s, on %d "
+              "thread%s\n",
+              plan.trials.size(), sweep.forces.size(), sweep.directions_deg.size(), sweep.instants.size(),
+              sweep.strategies.size(), sweep.seeds, sweep.seeds == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
+  std::printf("  push %.3f s, failure within %.1f s after it; instants (gait period %.3f s):", sweep.push_duration,
+              sweep.evaluation_window, plan.gait.period);
+  for (PushInstant instant : sweep.instants) {
+    std::printf(" %s %.3f s", toString(instant), plan.instant_times[static_cast<std::size_t>(instant)]);
+  }
+  std::printf("\n");
+  std::fflush(stdout);
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    ProgressLine progress(stderr, "sweep");
+    const std::vector<PushTrialResult> results =
+        runPushSweep(plan, threads, [&](std::size_t done, std::size_t total) { progress.update(done, total); });
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const PushSweepSummary summary = summarizePushSweep(plan, results);
+    writePushSweepOutputs(plan, results, summary, PushSweepRunInfo{threads, wall}, out);
+    std::printf("\n%s\n", formatPushSweepTable(plan, summary).c_str());
+    std::printf("%zu trials in %s wall on %d thread%s; wrote %s/sweep.{csv,json,svg,cfg}\n", results.size(),
+                ProgressLine::formatDuration(wall).c_str(), threads, threads == 1 ? "" : "s", out.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\npat-sim: %s\n", e.what());
+    return 2;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace rmpwbc::sim;
   if (argc < 2) fail("no scenario given");
+  if (std::string(argv[1]) == "sweep") return runSweep(argc, argv);
   std::string scenario;
   std::string out;
   StandScenarioOptions o;
@@ -63,7 +173,7 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
+      printUsage();
       return 0;
     } else if (a == "--duration") {
       o.duration = parseNumber(a, value());
@@ -153,7 +263,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (scenario != "stand") fail("unknown scenario '" + scenario + "' (available: step, push, stand)");
+  if (scenario == "sweep") fail("sweep must come first: pat-sim sweep [sweep options]");
+  if (scenario != "stand") fail("unknown scenario '" + scenario + "' (available: step, push, stand, sweep)");
   try {
     const StandScenarioResult r = runStandScenario(o);
     if (!out.empty()) writeStandOutputs(o, r, out);

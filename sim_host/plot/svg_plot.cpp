@@ -119,7 +119,8 @@ std::string renderSvg(const PlotFigure& f) {
       for (std::size_t i = 0; i < n; i += stride) {
         if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) o << num(sx(s.x[i])) << "," << num(sy(s.y[i])) << " ";
       }
-      o << "\"/>\n<text x=\"" << num(legend_x) << "\" y=\"" << num(py + 16) << "\" fill=\"" << s.color << "\">"
+      o << "\"/>\n<text x=\"" << num(legend_x) << "\" y=\"" << num(p.legend_above ? py - 6 : py + 16) << "\" fill=\""
+        << s.color << "\">"
         << escape(s.label) << "</text>\n";
       legend_x += 12.0 + 7.0 * static_cast<double>(s.label.size());
     }

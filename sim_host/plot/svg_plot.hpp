@@ -17,6 +17,7 @@ struct PlotPanel {
   std::string y_label;
   std::vector<PlotSeries> series;
   std::vector<double> reference_lines;  // horizontal dashed lines (e.g. a command)
+  bool legend_above = false;            // legend just above the frame, for data that runs along the top edge
 };
 
 struct PlotFigure {

@@ -30,6 +30,10 @@ target_link_libraries(rmpwbc_options INTERFACE rmpwbc_warnings Eigen3::Eigen)
 target_include_directories(rmpwbc_options INTERFACE ${PROJECT_SOURCE_DIR})
 # Fixed-size Eigen objects live inside std::array and plain structs; C++17 aligned new covers heap cases at start-up.
 target_compile_definitions(rmpwbc_options INTERFACE EIGEN_MPL2_ONLY)
+# Eigen refuses fixed-size objects above 128 KiB at compile time; the MPC's QP (A_in 240 x 120 doubles, 225 KiB)
+# is one. Raised for every translation unit alike (one value project-wide); such objects live in preallocated
+# members, never on a real-time stack.
+target_compile_definitions(rmpwbc_options INTERFACE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
 if(RMPWBC_NATIVE)
   # With AVX-512, GCC 12 reports -Wmaybe-uninitialized (the `__Y = __Y` idiom of its intrinsics headers) and
   # -Warray-bounds / -Wstringop-overflow (512-bit loads of 3-vectors on paths Eigen never takes) inside Eigen's

@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "firmware/control/locomotion_config.hpp"
+#include "firmware/estimation/euler_zyx.hpp"
 #include "firmware/estimation/state_estimator.hpp"
 #include "firmware/gait/gait_scheduler.hpp"
 #include "firmware/io/command_frame.hpp"
@@ -225,10 +226,10 @@ class BipedLocomotionController {
       estimate_used_.base_position = override_q_.template head<3>();
       estimate_used_.base_velocity = estimate_used_.base_rotation * override_v_.template head<3>();
       estimate_used_.angular_velocity = override_v_.template segment<3>(3);
-      const Eigen::Matrix3d& R = estimate_used_.base_rotation;
-      estimate_used_.yaw = std::atan2(R(1, 0), R(0, 0));
-      estimate_used_.pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-      estimate_used_.roll = std::atan2(R(2, 1), R(2, 2));
+      const Eigen::Vector3d euler = estimation::eulerZyx(estimate_used_.base_rotation);
+      estimate_used_.yaw = euler.x();
+      estimate_used_.pitch = euler.y();
+      estimate_used_.roll = euler.z();
       if (!sensors.mocap.valid) estimate_used_.planner_com_velocity = estimate_used_.base_velocity;
       override_pending_ = false;
     }

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "firmware/estimation/euler_zyx.hpp"
 #include "firmware/io/sensor_frame.hpp"
 
 namespace rmpwbc::estimation {
@@ -191,14 +192,6 @@ class StateEstimator {
   double lowPassAlpha() const {
     const double tau = 1.0 / (2.0 * std::numbers::pi * settings_.mocap_cutoff_hz);
     return settings_.dt / (settings_.dt + tau);
-  }
-
-  // ZYX Euler angles (yaw, pitch, roll) of a rotation matrix.
-  static Eigen::Vector3d eulerZyx(const Eigen::Matrix3d& R) {
-    const double yaw = std::atan2(R(1, 0), R(0, 0));
-    const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-    const double roll = std::atan2(R(2, 1), R(2, 2));
-    return {yaw, pitch, roll};
   }
 
   void buildMeasurementMatrix() {

@@ -4,7 +4,4 @@ add_library(rmpwbc_qp INTERFACE)
 add_library(rmpwbc::qp ALIAS rmpwbc_qp)
 target_link_libraries(rmpwbc_qp INTERFACE rmpwbc_options)
 # The MPC-sized problem (A_in of 240 x 120 doubles = 225 KiB) is a fixed-size Eigen object larger than Eigen's
-# default 128 KiB compile-time guard for fixed-size objects. Raise the guard for users of the solver. Such objects
-# belong in preallocated members, not on a real-time stack. (Better set project-wide in rmpwbc_options so every
-# translation unit sees the same value; see firmware/qp/README.md.)
-target_compile_definitions(rmpwbc_qp INTERFACE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
+# default 128 KiB guard; the guard is raised project-wide in rmpwbc_options (top-level CMakeLists.txt).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <numbers>
@@ -216,15 +217,25 @@ void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const Locomotion
                                {0.0}});
   writeSvg(f, base + ".svg");
 
-  // Top view of the foot paths (as the paper's Fig. 4(a)): lateral position on the horizontal axis.
+  // Top view of the foot paths (as the paper's Fig. 4(a)): lateral position on the horizontal axis. For a push,
+  // only the recovery (from just before the push to two gait cycles after it), where the crossing step happens.
   PlotFigure top;
-  top.title = f.title + ": foot paths, top view";
+  double from = -1e300, to = 1e300;
+  if (o.scenario == "push") {
+    from = o.push_start - 0.25;
+    to = o.push_start + 0.8;
+  }
+  char window[96] = "";
+  if (o.scenario == "push") std::snprintf(window, sizeof window, " from %.2f to %.2f s", from, to);
+  top.title = f.title + ": foot paths, top view" + window;
   top.x_label = "lateral y [m]";
   PlotSeries left{"left foot", {}, {}, "#2ca02c"}, right{"right foot", {}, {}, "#d62728"}, body{"base", {}, {}, "#000000"};
   const std::size_t lx = r.table.column("foot_l_x"), ly = r.table.column("foot_l_y");
   const std::size_t rx = r.table.column("foot_r_x"), ry = r.table.column("foot_r_y");
   const std::size_t bx = r.table.column("q_px"), by = r.table.column("q_py");
+  const std::size_t tc = r.table.column("t");
   for (std::size_t i = 0; i < r.table.rowCount(); ++i) {
+    if (r.table.at(i, tc) < from || r.table.at(i, tc) > to) continue;
     left.x.push_back(r.table.at(i, ly));
     left.y.push_back(r.table.at(i, lx));
     right.x.push_back(r.table.at(i, ry));

@@ -156,8 +156,10 @@ class BipedLocomotionController {
     if (gait::GaitScheduler::validate(c.gait) != gait::ConfigError::kNone) {
       return gait::toString(gait::GaitScheduler::validate(c.gait));
     }
-    if (planning::TvrPlanner::validate(c.tvr) != planning::TvrError::kNone) {
-      return planning::toString(planning::TvrPlanner::validate(c.tvr));
+    if (const planning::TvrError e = planning::TvrPlanner::validate(c.tvr); e != planning::TvrError::kNone) {
+      // Name the region's own problem: "invalid stepping region" alone does not say which limit is wrong.
+      return e == planning::TvrError::kBadRegion ? planning::toString(planning::validate(c.tvr.region))
+                                                 : planning::toString(e);
     }
     if (!planning::SwingTrajectory::validate(c.swing)) return "invalid swing trajectory parameters";
     if (!(c.body_height > 0.1 && c.body_height < 1.0)) return "body_height must lie in (0.1, 1.0) m";

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "firmware/control/locomotion_config_file.hpp"
 #include "sim_host/app/pat_stepping_setup.hpp"
@@ -41,6 +42,18 @@ struct CountingController {
 TEST(LocomotionClosedLoop, TunedConfigurationIsAccepted) {
   auto controller = std::make_unique<PatController>();
   EXPECT_EQ(controller->setConfig(tunedConfig()), nullptr);
+}
+
+// A bad setting is refused with a message naming it, and the controller keeps its previous configuration.
+TEST(LocomotionClosedLoop, InvalidStepRegionIsNamed) {
+  auto controller = std::make_unique<PatController>();
+  ASSERT_EQ(controller->setConfig(tunedConfig()), nullptr);
+  rmpwbc::control::LocomotionConfig bad = tunedConfig();
+  bad.tvr.region.crossing_clearance = 0.5;  // beyond the forward limit of 0.26 m
+  const char* message = controller->setConfig(bad);
+  ASSERT_NE(message, nullptr);
+  EXPECT_NE(std::string(message).find("crossing_clearance"), std::string::npos) << message;
+  EXPECT_DOUBLE_EQ(controller->config().tvr.region.crossing_clearance, tunedConfig().tvr.region.crossing_clearance);
 }
 
 // 10 s of stepping in place on the estimated state: no fall, no safety stop, height and yaw held, no leg collision.

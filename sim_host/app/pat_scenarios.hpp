@@ -21,7 +21,7 @@ struct StandScenarioOptions {
   double push_start = 3.0;         // s
   double push_duration = 0.02;     // s
   double base_height = 0.45;       // m, commanded
-  PatActuation actuation = PatActuation::kDirect;  // see sim_host/README.md (MIT path: open issue)
+  PatActuation actuation = PatActuation::kMitCan;  // the robot's path; kDirect: torques without CAN (reference)
   bool record = true;              // keep the per-tick table
   bool balance = true;             // false: the pure joint-PD stand (falls: see the controller's comment)
 };

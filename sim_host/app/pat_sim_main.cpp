@@ -36,7 +36,7 @@ constexpr const char* kUsage =
     "  --push-start <s>      (default 2.14 for push: in a right swing; 3 for stand)\n"
     "  --push-duration <s>   (default 0.02)\n"
     "  --height <m>          commanded base height (default 0.45)\n"
-    "  --actuation <direct|mit-can>  direct-torque path (default) or motors on the in-process CAN bus\n"
+    "  --actuation <mit-can|direct>  stand: motors on the in-process CAN bus (default) or the direct-torque path\n"
     "  --no-balance          pure joint PD (demonstrates that it topples)\n"
     "  --config <file>       step/push: controller configuration (default: the source tree's sim_host/config/pat.cfg)\n"
     "  --strategy <s>        push: baseline (conservative region), proposed (extended region + collision RMPs,\n"

@@ -79,11 +79,15 @@ void EmulatedMotor::updateTorque() {
   output_torque_ = saturate(tau, velocity_);
 }
 
-double EmulatedMotor::step(double q_joint, double qd_joint, double dt) {
+void EmulatedMotor::sense(double q_joint, double qd_joint) {
   // The emulated encoder reads the motor-side angle of the same mapping the host uses, so host and emulator
   // agree on the joint angle until a set-zero moves the motor's own zero (as on the robot).
   position_ = hm::motorPositionFromJoint(mapping_, q_joint);
   velocity_ = hm::motorVelocityFromJoint(mapping_, qd_joint);
+}
+
+double EmulatedMotor::step(double q_joint, double qd_joint, double dt) {
+  sense(q_joint, qd_joint);
   time_since_update_ += dt;
   if (!stepped_ || time_since_update_ >= settings_.control_period) {
     updateTorque();

@@ -56,6 +56,10 @@ class EmulatedMotor {
   // to apply during the step: motor torque through the belt, minus joint damping and dry friction.
   double step(double q_joint, double qd_joint, double dt);
 
+  // The encoder reading at an instant between steps (no torque update): a reply sent after the last physics
+  // step of an interval must carry the state at its end, not the state that step started from.
+  void sense(double q_joint, double qd_joint);
+
   // Builds the next pending reply (one per frame taken) from the last state seen by step(). False if none
   // pending, or the motor is silent (not responding, or busy zeroing).
   bool popReply(hal::can::CanFrame& frame);

@@ -3,7 +3,8 @@
 // Lockstep use per control tick (the robot's timing): the driver writes, then
 //   motors.processCommands();           // take every queued frame, by id
 //   for each physics step: tau = motors.step(q, qd, dt)
-//   motors.sendReplies();               // one reply per frame taken, from the newest state
+//   motors.sense(q, qd);                // the joints' state after the last step
+//   motors.sendReplies();               // one reply per frame taken, from that state
 // and the driver's next read() gets the replies. service() = processCommands() + sendReplies() for callers
 // that want the real motors' reply-at-once timing (replies then carry the state from before the physics step).
 #pragma once
@@ -69,6 +70,14 @@ class EmulatedMotorSet {
     for (std::size_t j = 0; j < motors_.size(); ++j) {
       const auto row = static_cast<Eigen::Index>(j);
       tau[row] = motors_[j].step(q[row], qd[row], dt);
+    }
+  }
+
+  // The joints' state at the end of an interval, for the replies that follow (see EmulatedMotor::sense).
+  void sense(const JointVector& q, const JointVector& qd) {
+    for (std::size_t j = 0; j < motors_.size(); ++j) {
+      const auto row = static_cast<Eigen::Index>(j);
+      motors_[j].sense(q[row], qd[row]);
     }
   }
 

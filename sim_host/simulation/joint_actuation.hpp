@@ -5,7 +5,7 @@
 //   write(commands)    the controller's command frame
 //   beginInterval()    once, before the physics steps of the tick
 //   jointTorques(...)  every physics step: the torque to apply during the step, from the joints' state
-//   endInterval()      once, after the last physics step of the tick
+//   endInterval(q, qd) once, after the last physics step of the tick, with the joints' state at its end
 // Two implementations: DirectTorqueActuation (below: the MIT-mode law evaluated in the simulator, quantized
 // encoders, no CAN; for tests and as a reference) and MitBusActuation (mit_bus_actuation.hpp: the HAL MotorBus
 // driver, the in-process CAN bus and the emulated motor controllers, i.e. the robot's own driver code).
@@ -44,7 +44,7 @@ class JointActuation {
   virtual ActuationStatus write(const io::CommandFrame<kJoints>& commands) = 0;
   virtual void beginInterval() {}
   virtual void jointTorques(const JointVector& q, const JointVector& qd, double dt, JointVector& tau) = 0;
-  virtual void endInterval() {}
+  virtual void endInterval(const JointVector& /*q*/, const JointVector& /*qd*/) {}
   // True if the actuators model the joint friction themselves (the world then adds none).
   [[nodiscard]] virtual bool appliesJointFriction() const = 0;
   [[nodiscard]] virtual const char* name() const = 0;

@@ -49,7 +49,13 @@ class MitBusActuation final : public JointActuation<kJoints> {
   void jointTorques(const JointVector& q, const JointVector& qd, double dt, JointVector& tau) override {
     motors_.step(q, qd, dt, tau);
   }
-  void endInterval() override { motors_.sendReplies(); }
+  // The replies carry the joints' state at the end of the interval, the instant they are sent. (The motors'
+  // last step() saw the state that physics step started from: one physics step older, which was enough to
+  // destabilise the stand's high-gain balance loop.)
+  void endInterval(const JointVector& q, const JointVector& qd) override {
+    motors_.sense(q, qd);
+    motors_.sendReplies();
+  }
   [[nodiscard]] bool appliesJointFriction() const override { return true; }
   [[nodiscard]] const char* name() const override { return "mit-can"; }
 

@@ -8,7 +8,7 @@
 //   2. actuation.beginInterval()                   (the emulated motors take their frames)
 //   3. T / h physics steps of h (0.5 ms): joint torques from the actuation given the joint state at the start
 //      of the step, pushes, dWorldStep; the self-collision detector checks every step
-//   4. actuation.endInterval()                     (the motors reply with the state at t_k + T)
+//   4. actuation.endInterval(q, qd)                (the motors reply with the state at t_k + T)
 //   5. sensors sampled at t_{k+1}, fall detector, the per-tick callback.
 // Everything is a function of (initial state, settings, seed, controller): runs are bit-reproducible, and
 // independent Simulation objects can run in parallel threads.
@@ -150,7 +150,7 @@ class Simulation {
       if (settings_.self_collision_every_step || s + 1 == substeps_) checkSelfCollision();
     }
     last_tau_ = tau;
-    actuation_->endInterval();
+    actuation_->endInterval(q_.template tail<kJoints>(), v_.template tail<kJoints>());
     ++tick_;
     base_velocity_world_ = baseRotation() * v_.template head<3>();
     sampleSensors((base_velocity_world_ - v_world_start) / settings_.control_period);

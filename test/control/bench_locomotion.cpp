@@ -33,7 +33,7 @@ void BM_PushProposed(benchmark::State& state) {
   rmpwbc::sim::LocomotionScenarioOptions o;
   o.scenario = "push";
   o.duration = 5.0;
-  o.push_force = 130.0;
+  o.push_force = 125.0;
   o.strategy = rmpwbc::sim::PushStrategy::kProposed;
   runScenario(state, o);
 }

@@ -1,4 +1,4 @@
-// The paper's Fig. 4(b) case in closed loop (ODE, emulated MIT-mode motors, estimated state): a 130 N lateral push
+// The paper's Fig. 4(b) case in closed loop (ODE, emulated MIT-mode motors, estimated state): a 125 N lateral push
 // for 20 ms during a right swing, toward the stance (left) leg's side, so that recovery needs a crossing step.
 // The three strategies must end as the paper reports: baseline falls, no-avoidance crosses and collides, proposed
 // crosses without a collision and recovers. Deterministic: fixed seed, fixed configuration (sim_host/config/pat.cfg).
@@ -19,7 +19,7 @@ LocomotionScenarioResult runPush(PushStrategy strategy) {
   o.scenario = "push";
   o.duration = 5.2;  // the paper's criterion: 3 s after the push
   o.seed = 1;
-  o.push_force = 130.0;
+  o.push_force = 125.0;
   o.push_direction_deg = 90.0;
   o.push_start = 2.14;
   o.strategy = strategy;

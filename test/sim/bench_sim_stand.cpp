@@ -21,7 +21,7 @@ void runStand(benchmark::State& state, rmpwbc::sim::PatActuation actuation) {
     benchmark::DoNotOptimize(r.final_base_height);
   }
   state.counters["rtf"] = wall > 0.0 ? simulated / wall : 0.0;
-  // A run that fell stops early and measures something else (the MIT-CAN stand does: sim_host/README.md).
+  // A run that fell stops early and measures something else.
   if (fell) state.SkipWithError("the robot fell");
 }
 

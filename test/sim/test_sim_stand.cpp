@@ -43,6 +43,7 @@ TEST(PatStand, Stands10sWithin1cmAndSurvivesA20NLateralPush) {
 TEST(PatStand, SurvivesThe20NPushFromTheOtherSideAndOtherSeeds) {
   // Seeds 3 and 10 toppled with a 3 N m torque weight in the LQR; all of 1-10 stand with 1 N m.
   for (std::uint64_t seed : {2u, 3u, 4u, 10u}) {
+    SCOPED_TRACE(seed);
     StandScenarioOptions o;
     o.duration = 5.0;
     o.seed = seed;
@@ -53,6 +54,17 @@ TEST(PatStand, SurvivesThe20NPushFromTheOtherSideAndOtherSeeds) {
     EXPECT_FALSE(r.fallen) << "seed " << seed;
     EXPECT_LT(r.max_height_error, 0.01) << "seed " << seed;
   }
+}
+
+TEST(PatStand, TheDirectTorquePathStandsToo) {
+  StandScenarioOptions o;
+  o.duration = 5.0;
+  o.push_force = 20.0;
+  o.actuation = PatActuation::kDirect;
+  o.record = false;
+  const StandScenarioResult r = runStandScenario(o);
+  EXPECT_FALSE(r.fallen) << "fell at " << r.fall_time;
+  EXPECT_LT(r.max_height_error, 0.01);
 }
 
 TEST(PatStand, PureJointPdStandTopples) {

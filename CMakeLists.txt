@@ -14,7 +14,13 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(RMPWBC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RMPWBC_BUILD_TESTS "Build the test suite" ON)
 option(RMPWBC_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
-option(RMPWBC_NATIVE "Optimise for the build machine (-march=native); off for portable robot images" OFF)
+option(RMPWBC_NATIVE "Optimise for the build machine (-march=native); same as RMPWBC_MARCH=native" OFF)
+# Target instruction set: empty = portable x86-64 (the default, CI's); x86-64-v3 = AVX2 + FMA, what the robot's
+# computer (UP-Xtreme, Core i3-8145UE) runs, for building its image on another machine; native = this machine.
+set(RMPWBC_MARCH "" CACHE STRING "-march value for the project's code (empty: portable x86-64)")
+if(RMPWBC_NATIVE)
+  set(RMPWBC_MARCH native)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
@@ -34,12 +40,12 @@ target_compile_definitions(rmpwbc_options INTERFACE EIGEN_MPL2_ONLY)
 # is one. Raised for every translation unit alike (one value project-wide); such objects live in preallocated
 # members, never on a real-time stack.
 target_compile_definitions(rmpwbc_options INTERFACE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
-if(RMPWBC_NATIVE)
-  # With AVX-512, GCC 12 reports -Wmaybe-uninitialized (the `__Y = __Y` idiom of its intrinsics headers) and
+if(RMPWBC_MARCH)
+  # With AVX/AVX-512, GCC 12 reports -Wmaybe-uninitialized (the `__Y = __Y` idiom of its intrinsics headers) and
   # -Warray-bounds / -Wstringop-overflow (512-bit loads of 3-vectors on paths Eigen never takes) inside Eigen's
   # packet code, at the point where it is inlined into ours, which -isystem does not silence. The portable build
   # (the default, and CI's) keeps them as errors.
-  target_compile_options(rmpwbc_options INTERFACE -march=native
+  target_compile_options(rmpwbc_options INTERFACE -march=${RMPWBC_MARCH}
     $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow>)
 endif()
 if(RMPWBC_SANITIZE)

@@ -1,14 +1,24 @@
 #include "sim_host/app/progress_line.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <utility>
 
 namespace rmpwbc::sim {
 
-ProgressLine::ProgressLine(std::FILE* stream, std::string label, double min_interval_s)
+namespace {
+
+bool isTerminal(std::FILE* stream) { return stream != nullptr && ::isatty(::fileno(stream)) == 1; }
+
+}  // namespace
+
+ProgressLine::ProgressLine(std::FILE* stream, std::string label, ProgressStyle style, double min_interval_s,
+                           double lines_interval_s)
     : stream_(stream),
       label_(std::move(label)),
-      min_interval_s_(min_interval_s),
+      in_place_(style == ProgressStyle::kInPlace || (style == ProgressStyle::kAuto && isTerminal(stream))),
+      min_interval_s_(in_place_ ? min_interval_s : lines_interval_s),
       start_(std::chrono::steady_clock::now()),
       last_print_(start_) {}
 
@@ -40,6 +50,13 @@ void ProgressLine::update(std::size_t done, std::size_t total) {
                               total, total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0,
                               formatDuration(elapsed).c_str(), eta.c_str());
   std::string line = n > 0 ? std::string(b) : label_;
+  if (!in_place_) {
+    std::fprintf(stream_, "%s\n", line.c_str());
+    std::fflush(stream_);
+    last_print_ = now;
+    printed_ = true;
+    return;
+  }
   // Blank out what is left of a longer previous line.
   const std::size_t length = line.size();
   if (length < last_length_) line.append(last_length_ - length, ' ');

@@ -1,7 +1,9 @@
-// One status line on a terminal stream (stderr), rewritten in place with '\r':
+// Progress of a long run on a stream (stderr):
 //   "<label>: 123/448 trials (27%), elapsed 31.2 s, ETA 1m24s"
-// Long runs want a sign of life, but a line per trial would drown the output, so updates are throttled. Not
-// thread-safe: callers serialise update() (runPushSweep calls its progress callback under a lock).
+// On a terminal one line is rewritten in place with '\r'; into a file or a pipe (a log, CI) whole lines are
+// written, less often, so that the log stays readable. Long runs want a sign of life, but a line per trial would
+// drown the output, so updates are throttled. Not thread-safe: callers serialise update() (runPushSweep calls
+// its progress callback under a lock).
 #pragma once
 
 #include <chrono>
@@ -11,9 +13,16 @@
 
 namespace rmpwbc::sim {
 
+enum class ProgressStyle : unsigned char {
+  kAuto,     // kInPlace if the stream is a terminal, else kLines
+  kInPlace,  // one line rewritten with '\r', at most every min_interval_s
+  kLines,    // one line per update, at most every lines_interval_s
+};
+
 class ProgressLine {
  public:
-  ProgressLine(std::FILE* stream, std::string label, double min_interval_s = 0.25);
+  ProgressLine(std::FILE* stream, std::string label, ProgressStyle style = ProgressStyle::kAuto,
+               double min_interval_s = 0.25, double lines_interval_s = 10.0);
 
   // Prints when at least min_interval has passed since the last print, and always for done == total (then ends
   // the line with a newline).
@@ -25,6 +34,7 @@ class ProgressLine {
  private:
   std::FILE* stream_;
   std::string label_;
+  bool in_place_;
   double min_interval_s_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_print_;

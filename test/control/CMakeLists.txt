@@ -10,3 +10,19 @@ rmpwbc_add_test(test_push_recovery SOURCES test_push_recovery.cpp LIBS rmpwbc::p
 rmpwbc_add_test(test_push_sweep SOURCES test_push_sweep.cpp LIBS rmpwbc::pat_scenarios LABELS control)
 # Real-time factor of the full stack (make bench).
 rmpwbc_add_benchmark(bench_locomotion SOURCES bench_locomotion.cpp LIBS rmpwbc::pat_scenarios)
+# pat-sim sweep's progress output (terminal and log styles).
+rmpwbc_add_test(test_progress_line SOURCES test_progress_line.cpp LIBS rmpwbc::pat_scenarios LABELS control)
+# The tick's instruction budget under callgrind (Release builds with valgrind only: sanitizers and Debug code
+# execute different instructions). Budgets and how they were set: firmware/control/README.md ("Instruction budget").
+add_executable(tick_instruction_profile tick_instruction_profile.cpp)
+target_link_libraries(tick_instruction_profile PRIVATE rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim)
+target_compile_definitions(tick_instruction_profile PRIVATE RMPWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+find_program(RMPWBC_VALGRIND valgrind)
+if(RMPWBC_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RMPWBC_SANITIZE AND NOT RMPWBC_MARCH)
+  add_test(NAME TickInstructionBudget
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_tick_instructions.sh $<TARGET_FILE:tick_instruction_profile>
+                   ${CMAKE_CURRENT_BINARY_DIR}/tick_instructions 6000000 350000)
+  set_tests_properties(TickInstructionBudget PROPERTIES LABELS "control;timing" TIMEOUT 600)
+else()
+  message(STATUS "TickInstructionBudget not registered (needs valgrind and a portable Release build)")
+endif()

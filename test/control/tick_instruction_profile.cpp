@@ -1,0 +1,74 @@
+// Instruction counts of the controller tick, one per tick, for the instruction-budget test
+// (check_tick_instructions.sh runs this under callgrind). Pat stands, is commanded to step in place at 0.1 s and
+// steps for the rest of the run, in closed loop with the ODE simulation through the HAL motor bus; only the
+// controller's update() is counted (callgrind collects between the toggles), and after each tick a dump labelled
+//   "tick=<k> kind=<plain|mpc|tvr|mpc+tvr>"
+// closes that tick's count (mpc: the MPC solved this tick; tvr: the footstep planner ran).
+//
+// usage: tick_instruction_profile [duration_s]   (default 1.0; outside valgrind it runs without counting)
+#include <valgrind/callgrind.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include "firmware/control/locomotion_config_file.hpp"
+#include "sim_host/app/pat_stepping_setup.hpp"
+
+namespace {
+
+using rmpwbc::sim::PatController;
+
+struct CountedController {
+  PatController* controller = nullptr;
+  long long ticks = 0;
+  rmpwbc::control::ControllerResult update(const PatController::Sensors& sensors, PatController::Commands& commands) {
+    CALLGRIND_TOGGLE_COLLECT;
+    const rmpwbc::control::ControllerResult r = controller->update(sensors, commands);
+    CALLGRIND_TOGGLE_COLLECT;
+    const auto& st = controller->status();
+    const char* kind = st.mpc_solved ? (st.footstep_planned ? "mpc+tvr" : "mpc") : (st.footstep_planned ? "tvr" : "plain");
+    char label[64];
+    std::snprintf(label, sizeof label, "tick=%lld kind=%s", ticks, kind);
+    CALLGRIND_DUMP_STATS_AT(label);
+    ++ticks;
+    return r;
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double duration = 1.0;
+  if (argc > 1) {
+    char* end = nullptr;
+    duration = std::strtod(argv[1], &end);
+    if (end == argv[1] || *end != '\0' || !(duration > 0.0) || duration > 60.0) {
+      std::fprintf(stderr, "tick_instruction_profile: duration must be a number of seconds in (0, 60], got '%s'\n",
+                   argv[1]);
+      return 2;
+    }
+  }
+  if (RUNNING_ON_VALGRIND == 0) std::fprintf(stderr, "tick_instruction_profile: not under valgrind, nothing counted\n");
+  const auto config = rmpwbc::control::loadLocomotionConfig(RMPWBC_SOURCE_DIR "/sim_host/config/pat.cfg");
+  auto sim = rmpwbc::sim::makePatSimulation(rmpwbc::sim::standingConfiguration({}));
+  auto controller = std::make_unique<PatController>();
+  if (const char* error = controller->setConfig(config)) {
+    std::fprintf(stderr, "tick_instruction_profile: configuration refused: %s\n", error);
+    return 1;
+  }
+  CountedController counted{controller.get()};
+  bool commanded = false;
+  const auto ticks = static_cast<long long>(duration / 0.002 + 0.5);
+  sim->run(counted, ticks, [&](const auto& s, const auto&) {
+    if (!commanded && s.time() > 0.1) {
+      controller->command({rmpwbc::gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+      commanded = true;
+    }
+    return true;
+  });
+  const bool up = sim->q()[2] > 0.3 && controller->status().safety == rmpwbc::safety::SafetyState::kRunning;
+  std::printf("ticks %lld, robot %s\n", counted.ticks, up ? "stepping" : "DOWN OR STOPPED");
+  return up ? 0 : 1;
+}

@@ -99,10 +99,16 @@ class DenseQpSolver {
     const int n = problem.num_vars;
     if (n < 1 || n > kMaxVars) return QpStatus::kInvalidInput;
     const auto H = problem.H.topLeftCorner(n, n);
-    if (!H.allFinite()) return QpStatus::kInvalidInput;
+    if (!H.diagonal().allFinite()) return QpStatus::kInvalidInput;
     const double max_diag = H.diagonal().cwiseAbs().maxCoeff();
-    if ((H - H.transpose()).cwiseAbs().maxCoeff() > settings_.symmetry_tolerance * std::max(max_diag, 1e-300)) {
-      return QpStatus::kInvalidInput;
+    // One pass over the strict lower triangle: finite, and equal to its mirror image within the tolerance (the
+    // comparison is written so that a NaN or Inf above the diagonal fails it too).
+    const double tol = settings_.symmetry_tolerance * std::max(max_diag, 1e-300);
+    for (int j = 0; j < n; ++j) {
+      for (int i = j + 1; i < n; ++i) {
+        const double lower = H(i, j);
+        if (!std::isfinite(lower) || !(std::abs(lower - H(j, i)) <= tol)) return QpStatus::kInvalidInput;
+      }
     }
     auto L = L_.topLeftCorner(n, n);
     L.template triangularView<Eigen::Lower>() = H;
@@ -112,19 +118,9 @@ class DenseQpSolver {
     const double min_l = L.diagonal().minCoeff();
     const double max_l = L.diagonal().maxCoeff();
     if (!(min_l > 0.0) || min_l * min_l <= settings_.min_pivot_ratio * max_l * max_l) return QpStatus::kNotConvex;
-    // J0 = L^-T, upper triangular: J0^T H J0 = I and J0 J0^T = H^-1.
-    // Column blocks of J0 have nonzeros only down to their last row, so solve each block against the leading
-    // triangle only: about n^3/6 multiply-adds instead of n^3/2 for a solve against the whole identity.
-    auto J0 = J0_.topLeftCorner(n, n);
-    J0.setZero();
-    constexpr int kInverseBlock = 16;
-    for (int j0 = 0; j0 < n; j0 += kInverseBlock) {
-      const int j1 = std::min(n, j0 + kInverseBlock);
-      auto block = J0.block(0, j0, j1, j1 - j0);
-      block.block(j0, 0, j1 - j0, j1 - j0).setIdentity();
-      L.topLeftCorner(j1, j1).template triangularView<Eigen::Lower>().transpose().solveInPlace(block);
-    }
-    if (!J0.allFinite()) return QpStatus::kNotConvex;
+    // J0 = L^-T (the dual method's starting basis) is formed on first use: a warm start that the Schur
+    // complement test settles never needs it.
+    j0_valid_ = false;
     factor_vars_ = n;
     return QpStatus::kOptimal;
   }
@@ -133,15 +129,25 @@ class DenseQpSolver {
   // must equal the factorised size, else kInvalidInput.
   QpStatus solveWithFactorizedHessian(const Problem& problem, VarVector& x) {
     info_ = QpInfo{};
+    scanned_rows_ = -1;
     const bool hot_possible = hot_valid_;
     hot_valid_ = false;
-    if (factor_vars_ < 1 || problem.num_vars != factor_vars_ || !validateConstraints(problem)) {
+    if (factor_vars_ < 1 || problem.num_vars != factor_vars_ || !validateConstraints(problem) ||
+        !scanInequalityRows(problem, problem.num_vars, problem.num_ineq)) {
       x.setZero();
       return finishEarly(QpStatus::kInvalidInput);
     }
     QpStatus status = QpStatus::kInvalidInput;
     if (warm_enabled_ && warm_count_ > 0) {
       const bool hot = hot_possible && canReuseActiveFactorisation(problem);
+      if (!hot && settings_.schur_first && trySchurSolve(problem, x, true)) {
+        info_.warm_started = true;
+        return finishSchur(problem, x);
+      }
+      if (!ensureStartingBasis()) {
+        x.setZero();
+        return finishEarly(QpStatus::kNotConvex);
+      }
       status = runDual(problem, x, hot ? StartMode::kHot : StartMode::kWarm);
       if (status == QpStatus::kOptimal) {
         info_.warm_started = true;
@@ -156,6 +162,11 @@ class DenseQpSolver {
       }
     } else {
       hot_chain_ = 0;
+      if (settings_.schur_first && trySchurSolve(problem, x, false)) return finishSchur(problem, x);
+      if (!ensureStartingBasis()) {
+        x.setZero();
+        return finishEarly(QpStatus::kNotConvex);
+      }
       status = runDual(problem, x, StartMode::kCold);
     }
     finalize(problem, x, status);
@@ -186,6 +197,162 @@ class DenseQpSolver {
     kWarm,  // as cold, then the previous active inequalities installed without line search
     kHot,   // the previous solve's J, R and active set kept as they are (same factor and active rows)
   };
+
+  // Forms J0 = L^-T for the factor in L_ if not done yet. J0 is upper triangular, J0^T H J0 = I, J0 J0^T = H^-1.
+  // Column blocks of J0 have nonzeros only down to their last row, so each block is solved against the leading
+  // triangle only: about n^3/6 multiply-adds instead of n^3/2 for a solve against the whole identity.
+  bool ensureStartingBasis() {
+    if (j0_valid_) return true;
+    const int n = factor_vars_;
+    if (n < 1) return false;
+    auto L = L_.topLeftCorner(n, n);
+    auto J0 = J0_.topLeftCorner(n, n);
+    J0.setZero();
+    constexpr int kInverseBlock = 16;
+    for (int j0 = 0; j0 < n; j0 += kInverseBlock) {
+      const int j1 = std::min(n, j0 + kInverseBlock);
+      auto block = J0.block(0, j0, j1, j1 - j0);
+      block.block(j0, 0, j1 - j0, j1 - j0).setIdentity();
+      L.topLeftCorner(j1, j1).template triangularView<Eigen::Lower>().transpose().solveInPlace(block);
+    }
+    j0_valid_ = J0.allFinite();
+    return j0_valid_;
+  }
+
+  QpStatus finishSchur(const Problem& problem, VarVector& x) {
+    info_.schur_settled = true;
+    hot_chain_ = 0;
+    finalize(problem, x, QpStatus::kOptimal);
+    hot_valid_ = false;  // J and R were not built: the next warm solve cannot continue from them
+    return QpStatus::kOptimal;
+  }
+
+  // A solve without active-set updates: solve the KKT system of a guessed active set W (all equalities, plus the
+  // previous active inequalities when `with_previous_set`) directly,
+  //   H x + g = N u,  N^T x = b_W   ->   S u = b_W + B^T y,  x = -L^-T (y - B u),
+  // with B = L^-1 N, y = L^-1 g and S = B^T B (the Schur complement, q x q), and accept it when it is the optimum:
+  // inequality multipliers >= 0 and every other inequality satisfied. Costs about n^2 q / 2 + q^2 n / 2
+  // multiply-adds at most (B's columns keep the leading zeros of N's, so a constraint on late variables is cheap)
+  // against about 2 n^2 q for installing W one update at a time, and needs neither J0 nor J (with W empty it is
+  // the unconstrained minimum, two triangular solves). Returns false, changing nothing the dual method relies on,
+  // when W is dependent, not optimal or not feasible; the caller then runs the dual method (warm or cold).
+  bool trySchurSolve(const Problem& problem, VarVector& x, bool with_previous_set) {
+    const int n = problem.num_vars;
+    const int me = problem.num_eq;
+    const int mi = problem.num_ineq;
+    const int guessed = with_previous_set ? warm_count_ : 0;
+    if (guessed + me > n) return false;
+    const bool all_sparse = scanned_all_sparse_;
+    inequality_active_.fill(0);
+    auto L = L_.topLeftCorner(n, n);
+    // B = L^-1 N in J_ (scratch: J and R are rebuilt by the next dual run), right-hand sides in work_.
+    int m = 0;
+    for (int e = 0; e < me; ++e) {
+      if constexpr (kMaxEq > 0) {
+        J_.col(m).head(n) = problem.A_eq.row(e).head(n).transpose();
+        work_(m) = problem.b_eq(e);
+        active_[static_cast<std::size_t>(m++)] = encodeEquality(e);
+      }
+    }
+    for (int w = 0; w < guessed; ++w) {
+      const int i = warm_set_[static_cast<std::size_t>(w)];
+      if (i < 0 || i >= mi || inequality_active_[static_cast<std::size_t>(i)] != 0) continue;
+      if constexpr (kMaxIneq > 0) {
+        J_.col(m).head(n) = problem.A_in.row(i).head(n).transpose();
+        work_(m) = problem.b_in(i);
+        inequality_active_[static_cast<std::size_t>(i)] = 1;
+        active_[static_cast<std::size_t>(m++)] = i;
+      }
+    }
+    for (int c = 0; c < m; ++c) {
+      auto col = J_.col(c).head(n);
+      int first = 0;
+      const int code = active_[static_cast<std::size_t>(c)];
+      if (code >= 0 && sparse_nnz_[static_cast<std::size_t>(code)] > 0) {
+        first = sparse_index_[static_cast<std::size_t>(code)][0];
+      } else {
+        while (first < n && col(first) == 0.0) ++first;
+      }
+      if (first >= n) return abandonSchur();  // a zero row: dependent
+      // L^-1 keeps the leading zeros of a column (L is lower triangular).
+      L.bottomRightCorner(n - first, n - first).template triangularView<Eigen::Lower>().solveInPlace(
+          col.tail(n - first));
+      first_nonzero_[static_cast<std::size_t>(c)] = first;
+    }
+    auto B = J_.topLeftCorner(n, m);
+    // y = L^-1 g in d_.
+    d_.head(n) = problem.g.head(n);
+    L.template triangularView<Eigen::Lower>().solveInPlace(d_.head(n));
+    // S = B^T B (lower triangle) in R_, then its Cholesky factor in place.
+    auto S = R_.topLeftCorner(m, m);
+    for (int j = 0; j < m; ++j) {
+      const int fj = first_nonzero_[static_cast<std::size_t>(j)];
+      for (int i = j; i < m; ++i) {
+        const int f = std::max(fj, first_nonzero_[static_cast<std::size_t>(i)]);
+        S(i, j) = B.col(i).tail(n - f).dot(B.col(j).tail(n - f));
+      }
+    }
+    auto u = u_.head(m);
+    z_.head(n) = d_.head(n);
+    if (m > 0) {
+      // Dependency: S's Cholesky pivot l_jj is the part of column j of B orthogonal to the earlier ones, but
+      // computed from a Gram matrix, so only to about sqrt(eps) relative accuracy. Anything within 1e-4 (relative)
+      // of dependent is left to the dual method, which orthogonalises accurately.
+      r_.head(m) = S.diagonal();
+      if (Eigen::internal::llt_inplace<double, Eigen::Lower>::unblocked(S) != -1) return abandonSchur();
+      constexpr double kGramDependency = 1e-8;  // on l_jj^2 / S_jj
+      for (int j = 0; j < m; ++j) {
+        if (!(S(j, j) * S(j, j) > kGramDependency * r_(j))) return abandonSchur();
+      }
+      // u = S^-1 (b_W + B^T y).
+      u.noalias() = B.transpose() * d_.head(n);
+      u += work_.head(m);
+      S.template triangularView<Eigen::Lower>().solveInPlace(u);
+      S.template triangularView<Eigen::Lower>().transpose().solveInPlace(u);
+      z_.head(n).noalias() -= B * u;
+    }
+    // x = -L^-T (y - B u).
+    L.template triangularView<Eigen::Lower>().transpose().solveInPlace(z_.head(n));
+    x.setZero();
+    x.head(n) = -z_.head(n);
+    if (!x.head(n).allFinite() || !u.allFinite()) return abandonSchur();
+    // Dual feasibility: inequality multipliers >= 0 (rounding below zero is clamped, at a relative 1e-12).
+    const double u_floor = m > 0 ? -1e-12 * std::max(1.0, u.cwiseAbs().maxCoeff()) : 0.0;
+    for (int j = me; j < m; ++j) {
+      if (u(j) < u_floor) return abandonSchur();
+      u(j) = std::max(u(j), 0.0);
+    }
+    // Primal feasibility: the set's own constraints hold (a consistency check of the solve) and no other is
+    // violated.
+    const double ptol = settings_.primal_tolerance;
+    for (int j = 0; j < m; ++j) {
+      const int code = active_[static_cast<std::size_t>(j)];
+      if (code >= 0) {
+        loadInequality(problem, code, n);
+      } else {
+        loadEquality(problem, decodeEquality(code), n);
+      }
+      const double b = rhsOf(problem, code);
+      if (std::abs(a_.head(n).dot(x.head(n)) - b) > ptol * (a_.head(n).norm() + std::abs(b))) return abandonSchur();
+    }
+    if constexpr (kMaxIneq > 0) {
+      computeSlacks(problem, n, mi, x, all_sparse);
+      for (int i = 0; i < mi; ++i) {
+        if (inequality_active_[static_cast<std::size_t>(i)] != 0) continue;
+        if (slack_(i) < -ptol * std::max(row_scale_(i), std::numeric_limits<double>::min())) return abandonSchur();
+      }
+    }
+    q_ = m;
+    num_active_eq_ = me;
+    info_.redundant_equalities = 0;
+    return true;
+  }
+
+  bool abandonSchur() {
+    inequality_active_.fill(0);
+    q_ = 0;
+    return false;
+  }
 
   // Whether the J and R left by the previous optimal solve still describe the current problem: same factor of H,
   // same variable and equality counts, and bit-identical active constraint rows.
@@ -242,7 +409,7 @@ class DenseQpSolver {
     }
     if constexpr (kMaxIneq > 0) {
       const int mi = problem.num_ineq;
-      if (!problem.A_in.topLeftCorner(mi, n).allFinite() || !problem.b_in.head(mi).allFinite()) return false;
+      if (!problem.b_in.head(mi).allFinite()) return false;  // A_in: scanInequalityRows, in the same pass
     }
     return true;
   }
@@ -357,9 +524,11 @@ class DenseQpSolver {
   }
 
   // Row scales and sparsity pattern of the inequality rows (rows with at most kSparseMaxNnz nonzeros are handled
-  // by index lists). Returns whether every row is sparse.
+  // by index lists; scanned_all_sparse_ says whether every row is), once per solve. Returns false if A_in has a
+  // non-finite entry.
   bool scanInequalityRows(const Problem& problem, int n, int mi) {
     bool all_sparse = true;
+    bool finite = true;
     if constexpr (kMaxIneq > 0) {
       // Column by column: A_in is column-major, so this reads memory contiguously.
       row_scale_.head(mi).setZero();
@@ -369,6 +538,7 @@ class DenseQpSolver {
         for (int i = 0; i < mi; ++i) {
           const double v = column[i];
           if (v == 0.0) continue;
+          finite = finite && std::isfinite(v);
           row_scale_(i) += v * v;
           int& nnz = sparse_nnz_[static_cast<std::size_t>(i)];
           if (nnz < 0) continue;
@@ -384,8 +554,37 @@ class DenseQpSolver {
         all_sparse = all_sparse && sparse_nnz_[static_cast<std::size_t>(i)] >= 0;
       }
     }
-    return all_sparse;
+    scanned_rows_ = mi;
+    scanned_all_sparse_ = all_sparse;
+    return finite;
   }
+  // slack_(i) = a_i^T x - b_i for the inactive inequalities (all of them when the rows are dense).
+  void computeSlacks(const Problem& problem, int n, int mi, const VarVector& x, bool all_sparse) {
+    if constexpr (kMaxIneq > 0) {
+      if (all_sparse) {
+        for (int i = 0; i < mi; ++i) {
+          if (inequality_active_[static_cast<std::size_t>(i)] != 0) continue;
+          const auto& index = sparse_index_[static_cast<std::size_t>(i)];
+          double sum = -problem.b_in(i);
+          for (int t = 0; t < sparse_nnz_[static_cast<std::size_t>(i)]; ++t) {
+            const int k = index[static_cast<std::size_t>(t)];
+            sum += problem.A_in(i, k) * x(k);
+          }
+          slack_(i) = sum;
+        }
+      } else {
+        slack_.head(mi).noalias() = problem.A_in.topLeftCorner(mi, n) * x.head(n);
+        slack_.head(mi) -= problem.b_in.head(mi);
+      }
+    } else {
+      (void)problem;
+      (void)n;
+      (void)mi;
+      (void)x;
+      (void)all_sparse;
+    }
+  }
+
   double rhsOf(const Problem& problem, int code) const {
     if (code >= 0) {
       if constexpr (kMaxIneq > 0) return problem.b_in(code);
@@ -470,28 +669,14 @@ class DenseQpSolver {
     }
 
     if constexpr (kMaxIneq > 0) {
-      const bool all_sparse = scanInequalityRows(problem, n, mi);
+      const bool all_sparse = scanned_all_sparse_;
       if (mode == StartMode::kWarm) installWarmSet(problem);
       if (mode != StartMode::kCold) {
         if (!repairStartingPoint(problem, x)) return QpStatus::kInvalidInput;  // caller falls back to cold
       }
       for (;;) {
         // Step 1: the most violated inactive constraint (scaled), or done.
-        if (all_sparse) {
-          for (int i = 0; i < mi; ++i) {
-            if (inequality_active_[static_cast<std::size_t>(i)] != 0) continue;
-            const auto& index = sparse_index_[static_cast<std::size_t>(i)];
-            double sum = -problem.b_in(i);
-            for (int t = 0; t < sparse_nnz_[static_cast<std::size_t>(i)]; ++t) {
-              const int k = index[static_cast<std::size_t>(t)];
-              sum += problem.A_in(i, k) * x(k);
-            }
-            slack_(i) = sum;
-          }
-        } else {
-          slack_.head(mi).noalias() = problem.A_in.topLeftCorner(mi, n) * x.head(n);
-          slack_.head(mi) -= problem.b_in.head(mi);
-        }
+        computeSlacks(problem, n, mi, x, all_sparse);
         int p = -1;
         double worst = -ptol;
         for (int i = 0; i < mi; ++i) {
@@ -650,8 +835,21 @@ class DenseQpSolver {
     }
     if constexpr (kMaxIneq > 0) {
       const int mi = problem.num_ineq;
-      slack_.head(mi).noalias() = problem.A_in.topLeftCorner(mi, n) * x.head(n);
-      for (int i = 0; i < mi; ++i) violation = std::max(violation, problem.b_in(i) - slack_(i));
+      if (scanned_rows_ == mi && scanned_all_sparse_) {
+        // The rows' sparsity is known from this call: 3 multiply-adds a row instead of n.
+        for (int i = 0; i < mi; ++i) {
+          const auto& index = sparse_index_[static_cast<std::size_t>(i)];
+          double ax = 0.0;
+          for (int t = 0; t < sparse_nnz_[static_cast<std::size_t>(i)]; ++t) {
+            const int k = index[static_cast<std::size_t>(t)];
+            ax += problem.A_in(i, k) * x(k);
+          }
+          violation = std::max(violation, problem.b_in(i) - ax);
+        }
+      } else {
+        slack_.head(mi).noalias() = problem.A_in.topLeftCorner(mi, n) * x.head(n);
+        for (int i = 0; i < mi; ++i) violation = std::max(violation, problem.b_in(i) - slack_(i));
+      }
     }
     info_.max_violation = violation;
     if (status == QpStatus::kOptimal) {
@@ -676,7 +874,8 @@ class DenseQpSolver {
 
   QpSettings settings_;
   bool warm_enabled_ = false;
-  int factor_vars_ = -1;  // size of the factor in L_/J0_, -1 when none
+  int factor_vars_ = -1;  // size of the factor in L_, -1 when none
+  bool j0_valid_ = false;  // J0_ holds L^-T for that factor
   unsigned factor_id_ = 0;  // incremented by every factorisation
   // State of the last optimal solve, for reusing its J and R (hot start).
   bool hot_valid_ = false;
@@ -698,6 +897,7 @@ class DenseQpSolver {
   IneqVector ineq_multipliers_;
   std::array<int, kMaxVars> active_{};
   std::array<int, kMaxVars> warm_set_{};
+  std::array<int, kMaxVars> first_nonzero_{};  // per column of B in the Schur warm start
   int warm_count_ = 0;
   std::array<unsigned char, (kMaxIneq > 0 ? kMaxIneq : 1)> inequality_active_{};
   static constexpr int kSparseMaxNnz = 8;
@@ -707,6 +907,9 @@ class DenseQpSolver {
   // Sparsity of the row in a_: -1 dense, else the number of entries of sparse_index_[current_row_].
   int current_nnz_ = -1;
   int current_row_ = 0;
+  // Rows scanned by scanInequalityRows in the current call (-1: none yet), and whether all were sparse.
+  int scanned_rows_ = -1;
+  bool scanned_all_sparse_ = false;
   QpInfo info_;
 };
 

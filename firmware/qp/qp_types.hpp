@@ -46,6 +46,11 @@ struct QpSettings {
   double symmetry_tolerance = 1e-9;
   // Start from the previous solve's active set (see DenseQpSolver::setWarmStart).
   bool warm_start = false;
+  // Before the dual method, solve the KKT system of a guessed active set directly (Schur complement, no O(n^2)
+  // update per constraint) and accept it if it is optimal: the equalities, plus on a warm start the previous
+  // active inequalities. Settles re-solves whose active set did not change, and problems whose
+  // equality-constrained minimum is feasible, without ever forming L^-T.
+  bool schur_first = true;
 };
 
 struct QpInfo {
@@ -63,6 +68,9 @@ struct QpInfo {
   bool warm_started = false;     // The returned solution came from the warm-start path.
   bool factorisation_reused = false;  // ... and continued from the previous solve's J and R (hot start).
   bool warm_start_rejected = false;  // A warm start was requested but fell back to a cold start.
+  // The solution came from the Schur-complement test of the guessed active set (QpSettings::schur_first), without
+  // active-set updates. See DenseQpSolver::trySchurSolve.
+  bool schur_settled = false;
   int redundant_equalities = 0;  // Equalities skipped as linear combinations of earlier ones (consistent).
 };
 

@@ -112,6 +112,38 @@ TEST(qpEdge, BadInputGivesTheRightStatus) {
   EXPECT_EQ(fresh_solver.solveWithFactorizedHessian(p, f.x), QpStatus::kInvalidInput);
 }
 
+// A cold solve whose equality-constrained minimum satisfies every inequality is settled by the Schur test
+// (no active-set update, no L^-T); one whose minimum violates an inequality is not, and both are correct.
+TEST(qpEdge, ColdSolveWithInactiveInequalitiesIsSettledDirectly) {
+  Fixture<4, 2, 6> f;
+  auto& p = *f.problem;
+  p.num_vars = 3;
+  p.num_eq = 1;
+  p.num_ineq = 3;
+  p.H.setZero();
+  p.H.diagonal() << 2.0, 4.0, 1.0, 0.0;
+  p.g << -2.0, 4.0, -1.0, 0.0;  // unconstrained minimum (1, -1, 1)
+  p.A_eq.setZero();
+  p.A_eq.row(0) << 0.0, 0.0, 1.0, 0.0;
+  p.b_eq << 3.0;  // x2 = 3
+  p.A_in.setZero();
+  for (int i = 0; i < 3; ++i) p.A_in(i, i) = 1.0;
+  p.b_in << -5.0, -5.0, -5.0, 0, 0, 0;  // x >= -5: inactive at (1, -1, 3)
+  ASSERT_EQ(f.solver->solve(p, f.x), QpStatus::kOptimal);
+  EXPECT_TRUE(f.solver->info().schur_settled);
+  EXPECT_EQ(f.solver->info().iterations, 0);
+  EXPECT_NEAR(f.x(0), 1.0, 1e-14);
+  EXPECT_NEAR(f.x(1), -1.0, 1e-14);
+  EXPECT_NEAR(f.x(2), 3.0, 1e-14);
+  EXPECT_NEAR(f.solver->equalityMultipliers()(0), 2.0, 1e-12);  // H x + g = A_eq^T lambda: 1 * 3 - 1 = 2
+  p.b_in(1) = 0.0;  // x1 >= 0 now cuts the minimum off: the dual method adds it
+  ASSERT_EQ(f.solver->solve(p, f.x), QpStatus::kOptimal);
+  EXPECT_FALSE(f.solver->info().schur_settled);
+  EXPECT_NEAR(f.x(1), 0.0, 1e-14);
+  EXPECT_NEAR(f.solver->inequalityMultipliers()(1), 4.0, 1e-12);  // 4 * 0 + 4 = mu
+  expectKkt(kktResiduals(*f.solver, p, f.x), "edge", 0, 0);
+}
+
 TEST(qpEdge, IterationLimitIsHonoured) {
   Fixture<12, 6, 24> f;
   std::mt19937_64 rng(kSeed + 6);

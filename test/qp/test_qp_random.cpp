@@ -83,6 +83,47 @@ void runKktSweep(int trials, int n_min, std::uint64_t seed, const char* name) {
               trials, worst.stationarity, worst.primal, worst.complementarity, max_active);
 }
 
+// Warm starts on random problems with equalities: each problem is re-solved after a small change of g (the
+// previous active set is usually still optimal: the Schur-complement path) and after a large one (usually not:
+// the dual method); every warm solution equals the cold one and satisfies KKT.
+TEST(qpRandom, WarmStartsAfterSmallAndLargeChangesMatchCold) {
+  Fixture<30, 8, 60> cold;
+  Fixture<30, 8, 60> warm;
+  warm.solver->setWarmStart(true);
+  std::mt19937_64 rng(kSeed + 4);
+  std::uniform_int_distribution<int> dim_me(0, 8), kind(0, 5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  int schur = 0;
+  int dual = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    ProblemSpec spec;
+    spec.n = 30;
+    spec.m_eq = dim_me(rng);
+    spec.m_in = 60;
+    spec.condition = std::pow(10.0, 4.0 * unit(rng));
+    spec.kind = static_cast<ProblemKind>(kind(rng));
+    randomProblem(spec, rng, *cold.problem);
+    warm.solver->resetWarmStart();
+    *warm.problem = *cold.problem;
+    if (warm.solver->solve(*warm.problem, warm.x) != QpStatus::kOptimal) continue;  // infeasible instances
+    for (const double change : {1e-6, 1.0}) {
+      for (int k = 0; k < spec.n; ++k) cold.problem->g(k) += change * normal(rng) * (1.0 + std::abs(cold.problem->g(k)));
+      *warm.problem = *cold.problem;
+      const QpStatus sc = cold.solver->solve(*cold.problem, cold.x);
+      const QpStatus sw = warm.solver->solve(*warm.problem, warm.x);
+      ASSERT_EQ(sw, sc) << "trial " << trial << " change " << change;
+      if (sc != QpStatus::kOptimal) break;
+      EXPECT_LE((warm.x - cold.x).norm(), 1e-7 * (1.0 + cold.x.norm())) << "trial " << trial << " change " << change;
+      expectKkt(kktResiduals(*warm.solver, *warm.problem, warm.x), "warm", kSeed + 4, trial);
+      (warm.solver->info().schur_settled ? schur : dual) += 1;
+    }
+  }
+  std::printf("warm re-solves: %d settled by the Schur complement, %d by the dual method\n", schur, dual);
+  EXPECT_GT(schur, 50);
+  EXPECT_GT(dual, 50);
+}
+
 TEST(qpRandom, KktHoldsSmall) { runKktSweep<12, 6, 24>(2000, 1, kSeed + 1, "n<=12"); }
 TEST(qpRandom, KktHoldsMedium) { runKktSweep<40, 12, 80>(300, 13, kSeed + 2, "n<=40"); }
 TEST(qpRandom, KktHoldsLarge) { runKktSweep<100, 10, 200>(20, 80, kSeed + 3, "n<=100"); }

@@ -72,6 +72,7 @@ TEST(qpShapes, WarmStartMatchesColdWithFewerIterations) {
   int warm_iterations = 0;
   int warm_additions = 0;
   int warm_used = 0;
+  int schur_used = 0;
   for (int tick = 0; tick < 60; ++tick) {
     s += 0.004 * velocity_drift;
     mpc.build(s, MpcShape::walking(tick / 10), *cold.problem);
@@ -84,12 +85,55 @@ TEST(qpShapes, WarmStartMatchesColdWithFewerIterations) {
     warm_iterations += warm.solver->info().iterations;
     warm_additions += warm.solver->info().warm_start_additions;
     warm_used += warm.solver->info().warm_started ? 1 : 0;
+    schur_used += warm.solver->info().schur_settled ? 1 : 0;
   }
   std::printf("warm start over 60 solves: cold %d iterations; warm %d iterations + %d installed constraints, "
-              "%d warm starts used\n", cold_iterations, warm_iterations, warm_additions, warm_used);
+              "%d warm starts used (%d settled by the Schur complement)\n", cold_iterations, warm_iterations,
+              warm_additions, warm_used, schur_used);
+  EXPECT_GE(schur_used, 30);
   EXPECT_LT(warm_iterations, cold_iterations / 4);
   EXPECT_LE(warm_iterations + warm_additions, cold_iterations);  // equal when the cold run never drops
   EXPECT_GE(warm_used, 50);
+}
+
+// The Schur-complement warm start: it settles a re-solve whose previous active set is still optimal (same
+// solution as cold, KKT), steps aside when the set has changed (the dual method then finds the new one), and can
+// be switched off.
+TEST(qpShapes, SchurWarmStartSettlesUnchangedSetsAndStepsAsideOtherwise) {
+  MpcFixture cold;
+  MpcFixture warm;
+  warm.solver->setWarmStart(true);
+  const MpcShape mpc;
+  std::mt19937_64 rng(kSeed + 7);
+  mpc.build(MpcShape::pushedState(rng, 1.5), MpcShape::standing(), *cold.problem);
+  *warm.problem = *cold.problem;
+  ASSERT_EQ(warm.solver->solve(*warm.problem, warm.x), QpStatus::kOptimal);
+  ASSERT_GT(warm.solver->info().active_inequalities, 10) << "the test needs a problem with many active constraints";
+  EXPECT_FALSE(warm.solver->info().schur_settled) << "the first solve has no previous set";
+  // The same problem again: the previous set is optimal.
+  ASSERT_EQ(warm.solver->solve(*warm.problem, warm.x), QpStatus::kOptimal);
+  EXPECT_TRUE(warm.solver->info().schur_settled);
+  EXPECT_EQ(warm.solver->info().iterations, 0);
+  ASSERT_EQ(cold.solver->solve(*cold.problem, cold.x), QpStatus::kOptimal);
+  EXPECT_LE((warm.x - cold.x).norm(), 1e-9 * (1.0 + cold.x.norm()));
+  expectKkt(kktResiduals(*warm.solver, *warm.problem, warm.x), "schur", kSeed + 7, 0);
+  // A different push: the active set changes, the Schur test fails and the dual method takes over.
+  mpc.build(MpcShape::pushedState(rng, 1.5), MpcShape::standing(), *cold.problem);
+  *warm.problem = *cold.problem;
+  ASSERT_EQ(warm.solver->solve(*warm.problem, warm.x), QpStatus::kOptimal);
+  ASSERT_EQ(cold.solver->solve(*cold.problem, cold.x), QpStatus::kOptimal);
+  EXPECT_FALSE(warm.solver->info().schur_settled);
+  EXPECT_TRUE(warm.solver->info().warm_started || warm.solver->info().warm_start_rejected);
+  EXPECT_LE((warm.x - cold.x).norm(), 1e-8 * (1.0 + cold.x.norm()));
+  expectKkt(kktResiduals(*warm.solver, *warm.problem, warm.x), "schur fallback", kSeed + 7, 1);
+  // Switched off: the same re-solve goes through the ordinary warm start.
+  QpSettings settings = warm.solver->settings();
+  settings.schur_first = false;
+  warm.solver->setSettings(settings);
+  ASSERT_EQ(warm.solver->solve(*warm.problem, warm.x), QpStatus::kOptimal);
+  EXPECT_FALSE(warm.solver->info().schur_settled);
+  EXPECT_TRUE(warm.solver->info().warm_started);
+  EXPECT_LE((warm.x - cold.x).norm(), 1e-8 * (1.0 + cold.x.norm()));
 }
 
 // Standing: H does not change, so the factor is reused and the warm start continues from the previous J and R.

@@ -242,7 +242,6 @@ class DenseQpSolver {
     const int mi = problem.num_ineq;
     const int guessed = with_previous_set ? warm_count_ : 0;
     if (guessed + me > n) return false;
-    const bool all_sparse = scanned_all_sparse_;
     inequality_active_.fill(0);
     auto L = L_.topLeftCorner(n, n);
     // B = L^-1 N in J_ (scratch: J and R are rebuilt by the next dual run), right-hand sides in work_.
@@ -324,23 +323,10 @@ class DenseQpSolver {
     }
     // Primal feasibility: the set's own constraints hold (a consistency check of the solve) and no other is
     // violated.
-    const double ptol = settings_.primal_tolerance;
-    for (int j = 0; j < m; ++j) {
-      const int code = active_[static_cast<std::size_t>(j)];
-      if (code >= 0) {
-        loadInequality(problem, code, n);
-      } else {
-        loadEquality(problem, decodeEquality(code), n);
-      }
-      const double b = rhsOf(problem, code);
-      if (std::abs(a_.head(n).dot(x.head(n)) - b) > ptol * (a_.head(n).norm() + std::abs(b))) return abandonSchur();
-    }
+    if (!activeRowsSatisfied(problem, m, x)) return abandonSchur();
     if constexpr (kMaxIneq > 0) {
-      computeSlacks(problem, n, mi, x, all_sparse);
-      for (int i = 0; i < mi; ++i) {
-        if (inequality_active_[static_cast<std::size_t>(i)] != 0) continue;
-        if (slack_(i) < -ptol * std::max(row_scale_(i), std::numeric_limits<double>::min())) return abandonSchur();
-      }
+      computeSlacks(problem, n, mi, x);
+      if (mostViolatedInactive(mi) >= 0) return abandonSchur();
     }
     q_ = m;
     num_active_eq_ = me;
@@ -558,19 +544,26 @@ class DenseQpSolver {
     scanned_all_sparse_ = all_sparse;
     return finite;
   }
-  // slack_(i) = a_i^T x - b_i for the inactive inequalities (all of them when the rows are dense).
-  void computeSlacks(const Problem& problem, int n, int mi, const VarVector& x, bool all_sparse) {
+  // a_i^T x for a sparse inequality row (its index list from scanInequalityRows).
+  double sparseRowDot(const Problem& problem, int i, const VarVector& x) const {
+    double sum = 0.0;
     if constexpr (kMaxIneq > 0) {
-      if (all_sparse) {
+      const auto& index = sparse_index_[static_cast<std::size_t>(i)];
+      for (int t = 0; t < sparse_nnz_[static_cast<std::size_t>(i)]; ++t) {
+        const int k = index[static_cast<std::size_t>(t)];
+        sum += problem.A_in(i, k) * x(k);
+      }
+    }
+    return sum;
+  }
+
+  // slack_(i) = a_i^T x - b_i for the inactive inequalities (all of them when the rows are dense).
+  void computeSlacks(const Problem& problem, int n, int mi, const VarVector& x) {
+    if constexpr (kMaxIneq > 0) {
+      if (scanned_all_sparse_) {
         for (int i = 0; i < mi; ++i) {
           if (inequality_active_[static_cast<std::size_t>(i)] != 0) continue;
-          const auto& index = sparse_index_[static_cast<std::size_t>(i)];
-          double sum = -problem.b_in(i);
-          for (int t = 0; t < sparse_nnz_[static_cast<std::size_t>(i)]; ++t) {
-            const int k = index[static_cast<std::size_t>(t)];
-            sum += problem.A_in(i, k) * x(k);
-          }
-          slack_(i) = sum;
+          slack_(i) = sparseRowDot(problem, i, x) - problem.b_in(i);
         }
       } else {
         slack_.head(mi).noalias() = problem.A_in.topLeftCorner(mi, n) * x.head(n);
@@ -581,8 +574,42 @@ class DenseQpSolver {
       (void)n;
       (void)mi;
       (void)x;
-      (void)all_sparse;
     }
+  }
+
+  // The inactive inequality with the most negative scaled slack s_i / (||a_i|| + |b_i|) below -primal_tolerance,
+  // or -1 if none (slack_ from computeSlacks).
+  int mostViolatedInactive(int mi) const {
+    int p = -1;
+    double worst = -settings_.primal_tolerance;
+    for (int i = 0; i < mi; ++i) {
+      if (inequality_active_[static_cast<std::size_t>(i)] != 0) continue;
+      const double scaled = slack_(i) / std::max(row_scale_(i), std::numeric_limits<double>::min());
+      if (scaled < worst) {
+        worst = scaled;
+        p = i;
+      }
+    }
+    return p;
+  }
+
+  // Whether x satisfies the first `count` active-set constraints as equalities, to primal_tolerance (fails when
+  // the set is numerically inconsistent).
+  bool activeRowsSatisfied(const Problem& problem, int count, const VarVector& x) {
+    const int n = problem.num_vars;
+    for (int j = 0; j < count; ++j) {
+      const int code = active_[static_cast<std::size_t>(j)];
+      if (code >= 0) {
+        loadInequality(problem, code, n);
+      } else {
+        loadEquality(problem, decodeEquality(code), n);
+      }
+      const double b = rhsOf(problem, code);
+      if (std::abs(a_.head(n).dot(x.head(n)) - b) > settings_.primal_tolerance * (a_.head(n).norm() + std::abs(b))) {
+        return false;
+      }
+    }
+    return true;
   }
 
   double rhsOf(const Problem& problem, int code) const {
@@ -669,24 +696,14 @@ class DenseQpSolver {
     }
 
     if constexpr (kMaxIneq > 0) {
-      const bool all_sparse = scanned_all_sparse_;
       if (mode == StartMode::kWarm) installWarmSet(problem);
       if (mode != StartMode::kCold) {
         if (!repairStartingPoint(problem, x)) return QpStatus::kInvalidInput;  // caller falls back to cold
       }
       for (;;) {
         // Step 1: the most violated inactive constraint (scaled), or done.
-        computeSlacks(problem, n, mi, x, all_sparse);
-        int p = -1;
-        double worst = -ptol;
-        for (int i = 0; i < mi; ++i) {
-          if (inequality_active_[static_cast<std::size_t>(i)] != 0) continue;
-          const double scaled = slack_(i) / std::max(row_scale_(i), std::numeric_limits<double>::min());
-          if (scaled < worst) {
-            worst = scaled;
-            p = i;
-          }
-        }
+        computeSlacks(problem, n, mi, x);
+        const int p = mostViolatedInactive(mi);
         if (p < 0) return QpStatus::kOptimal;
         loadInequality(problem, p, n);
         const double bp = problem.b_in(p);
@@ -781,17 +798,7 @@ class DenseQpSolver {
     for (int guard = 0; guard <= kMaxVars; ++guard) {
       recomputeFromActiveSet(problem, n, x);
       if (!x.head(n).allFinite() || !u_.head(q_).allFinite()) return false;
-      for (int j = 0; j < q_; ++j) {
-        const int code = active_[static_cast<std::size_t>(j)];
-        if (code >= 0) {
-          loadInequality(problem, code, n);
-        } else {
-          loadEquality(problem, decodeEquality(code), n);
-        }
-        const double b = rhsOf(problem, code);
-        const double residual = a_.head(n).dot(x.head(n)) - b;
-        if (std::abs(residual) > settings_.primal_tolerance * (a_.head(n).norm() + std::abs(b))) return false;
-      }
+      if (!activeRowsSatisfied(problem, q_, x)) return false;
       int worst = -1;
       double worst_u = 0.0;
       for (int j = num_active_eq_; j < q_; ++j) {
@@ -837,15 +844,7 @@ class DenseQpSolver {
       const int mi = problem.num_ineq;
       if (scanned_rows_ == mi && scanned_all_sparse_) {
         // The rows' sparsity is known from this call: 3 multiply-adds a row instead of n.
-        for (int i = 0; i < mi; ++i) {
-          const auto& index = sparse_index_[static_cast<std::size_t>(i)];
-          double ax = 0.0;
-          for (int t = 0; t < sparse_nnz_[static_cast<std::size_t>(i)]; ++t) {
-            const int k = index[static_cast<std::size_t>(t)];
-            ax += problem.A_in(i, k) * x(k);
-          }
-          violation = std::max(violation, problem.b_in(i) - ax);
-        }
+        for (int i = 0; i < mi; ++i) violation = std::max(violation, problem.b_in(i) - sparseRowDot(problem, i, x));
       } else {
         slack_.head(mi).noalias() = problem.A_in.topLeftCorner(mi, n) * x.head(n);
         for (int i = 0; i < mi; ++i) violation = std::max(violation, problem.b_in(i) - slack_(i));

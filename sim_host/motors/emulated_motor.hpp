@@ -60,8 +60,8 @@ class EmulatedMotor {
   // step of an interval must carry the state at its end, not the state that step started from.
   void sense(double q_joint, double qd_joint);
 
-  // Builds the next pending reply (one per frame taken) from the last state seen by step(). False if none
-  // pending, or the motor is silent (not responding, or busy zeroing).
+  // Builds the next pending reply (one per frame taken) from the last state seen by step() or sense(). False if
+  // none pending, or the motor is silent (not responding, or busy zeroing).
   bool popReply(hal::can::CanFrame& frame);
 
   // Fault injection.

@@ -1,9 +1,14 @@
 # The commands people type. Each one installs what it needs (Debian packages, only those missing), configures,
-# builds and runs. Build folders: build/ (Release), build-debug/ (Debug + sanitizers).
+# builds and runs. Build folders: build/ (Release, portable x86-64), build-bench/ (Release for the robot computer's
+# instruction set), build-debug/ (Debug + sanitizers).
 SHELL := /bin/bash
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# Benchmarks time the firmware as it is deployed: built for the robot computer's instruction set (x86-64-v3) when
+# this machine can run it (scripts/robot-isa.sh). `make bench BENCH_MARCH=` benchmarks the portable build.
+BENCH_BUILD ?= build-bench
+BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
 
 .PHONY: all deps configure build test bench demo debug-test clean help
 
@@ -12,7 +17,7 @@ all: build
 help:
 	@echo "make demo        set up and run the default simulation (Pat steps in place, takes a push, recovers)"
 	@echo "make test        set up, build and run the whole test suite"
-	@echo "make bench       build and run the benchmarks"
+	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
 	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/"
 	@echo "make clean       remove build folders"
 
@@ -27,9 +32,13 @@ build: configure
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@scripts/test-robot-isa.sh $(BENCH_BUILD) "$(BENCH_MARCH)" $(JOBS)
 
-bench: build
-	@scripts/run-benchmarks.sh $(BUILD)
+bench: deps
+	@echo "benchmarks: build $(BENCH_BUILD)/, -march=$(if $(BENCH_MARCH),$(BENCH_MARCH),x86-64 (portable))"
+	@cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release -DRMPWBC_MARCH=$(BENCH_MARCH) $(CMAKE_FLAGS) >/dev/null
+	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target $$(cat $(BENCH_BUILD)/benchmarks.txt)
+	@scripts/run-benchmarks.sh $(BENCH_BUILD)
 
 debug-test: deps
 	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(CMAKE_FLAGS) >/dev/null
@@ -40,4 +49,4 @@ demo: build
 	@scripts/demo.sh $(BUILD)
 
 clean:
-	rm -rf build build-debug
+	rm -rf build build-bench build-debug

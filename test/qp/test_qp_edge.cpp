@@ -112,6 +112,45 @@ TEST(qpEdge, BadInputGivesTheRightStatus) {
   EXPECT_EQ(fresh_solver.solveWithFactorizedHessian(p, f.x), QpStatus::kInvalidInput);
 }
 
+// The symmetry and finiteness check of H runs in 8 x 8 tiles with a ragged edge, and the Cholesky in column blocks of
+// 32: a single bad entry anywhere in the used block (either triangle) must be caught, the padding never read, and
+// the factor right for sizes on and across the block boundaries.
+TEST(qpEdge, BadEntriesAnywhereInALargeHessianAreCaught) {
+  Fixture<48, 2, 8> f;
+  std::mt19937_64 rng(kSeed + 6);
+  auto& p = *f.problem;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const int n : {7, 8, 9, 16, 31, 32, 33, 40, 47, 48}) {
+    randomProblem(ProblemSpec{n, 2, 8, 10.0, ProblemKind::kGeneric}, rng, p);
+    ASSERT_EQ(f.solver->solve(p, f.x), QpStatus::kOptimal) << "n " << n;
+    expectKkt(kktResiduals(*f.solver, p, f.x), "large H", kSeed + 6, n);
+    const auto original = p.H;
+    std::uniform_int_distribution<int> index(0, n - 1);
+    for (int trial = 0; trial < 40; ++trial) {
+      int i = index(rng);
+      int j = index(rng);
+      if (i == j) j = (i + 1) % n;
+      for (const double bad : {nan, inf, -inf, 1.0}) {
+        p.H = original;
+        if (bad == 1.0) {
+          p.H(i, j) += 1.0;  // asymmetric
+        } else {
+          p.H(i, j) = bad;  // one triangle only, or both (then also not finite)
+          if (trial % 2 == 0) p.H(j, i) = bad;
+        }
+        EXPECT_EQ(f.solver->solve(p, f.x), QpStatus::kInvalidInput) << "n " << n << " H(" << i << "," << j << ") = " << bad;
+      }
+    }
+    p.H = original;
+    if (n < 48) {
+      p.H.bottomRows(48 - n).setConstant(nan);
+      p.H.rightCols(48 - n).setConstant(nan);
+      EXPECT_EQ(f.solver->solve(p, f.x), QpStatus::kOptimal) << "n " << n << ": padding read";
+    }
+  }
+}
+
 // A cold solve whose equality-constrained minimum satisfies every inequality is settled by the Schur test
 // (no active-set update, no L^-T); one whose minimum violates an inequality is not, and both are correct.
 TEST(qpEdge, ColdSolveWithInactiveInequalitiesIsSettledDirectly) {

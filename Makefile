@@ -5,6 +5,10 @@ SHELL := /bin/bash
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# ccache (installed by scripts/install-deps.sh) makes rebuilds and parallel work trees cheap; CCACHE_BASEDIR turns
+# absolute paths into relative ones so that two clones of the tree share cache entries.
+LAUNCHER := $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 # Benchmarks time the firmware as it is deployed: built for the robot computer's instruction set (x86-64-v3) when
 # this machine can run it (scripts/robot-isa.sh). `make bench BENCH_MARCH=` benchmarks the portable build.
 BENCH_BUILD ?= build-bench
@@ -25,7 +29,7 @@ deps:
 	@scripts/install-deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
@@ -36,12 +40,12 @@ test: build
 
 bench: deps
 	@echo "benchmarks: build $(BENCH_BUILD)/, -march=$(if $(BENCH_MARCH),$(BENCH_MARCH),x86-64 (portable))"
-	@cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release -DRMPWBC_MARCH=$(BENCH_MARCH) $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B $(BENCH_BUILD) -DCMAKE_BUILD_TYPE=Release -DRMPWBC_MARCH=$(BENCH_MARCH) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target $$(cat $(BENCH_BUILD)/benchmarks.txt)
 	@scripts/run-benchmarks.sh $(BENCH_BUILD)
 
 debug-test: deps
-	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)
 	@cd build-debug && ctest --output-on-failure -j $(JOBS)
 

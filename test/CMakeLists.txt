@@ -2,11 +2,7 @@
 find_package(GTest REQUIRED)
 
 add_library(rmpwbc_test_support STATIC support/allocation_counter.cpp)
-target_link_libraries(rmpwbc_test_support PUBLIC rmpwbc_options GTest::gtest GTest::gtest_main)
-# The interposer must not itself be instrumented by the sanitizers' allocator replacement.
-if(RMPWBC_SANITIZE)
-  target_compile_definitions(rmpwbc_test_support PUBLIC RMPWBC_SANITIZED=1)
-endif()
+target_link_libraries(rmpwbc_test_support PUBLIC rmpwbc_options rmpwbc::hal_alloc GTest::gtest GTest::gtest_main)
 
 # rmpwbc_add_test(<name> SOURCES a.cpp ... LIBS lib ... [LABELS l ...])
 # One executable per test file group, registered with ctest under its gtest names.

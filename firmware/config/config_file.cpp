@@ -137,6 +137,11 @@ std::string ConfigFile::getChoice(const std::string& key, const std::string& fal
   fail(*entry, key, "'" + entry->value + "' is not one of: " + allowed);
 }
 
+std::string ConfigFile::getString(const std::string& key, const std::string& fallback) {
+  const Entry* entry = find(key);
+  return entry == nullptr ? fallback : entry->value;
+}
+
 void ConfigFile::requireAllConsumed() const {
   std::string unknown;
   for (const auto& [key, entry] : entries_) {

@@ -32,6 +32,8 @@ class ConfigFile {
   // Reads a word that must be one of `choices` (comma-separated in the message), e.g. "conservative|extended".
   std::string getChoice(const std::string& key, const std::string& fallback,
                         std::initializer_list<const char*> choices);
+  // Reads a value as written (a path, a device name); returns `fallback` if the key is absent.
+  std::string getString(const std::string& key, const std::string& fallback);
   // Throws naming every key present in the file that no getter asked for (catches misspelt keys).
   void requireAllConsumed() const;
   [[nodiscard]] const std::string& origin() const { return origin_; }

@@ -18,6 +18,7 @@
 #include <cstdint>
 
 #include "firmware/control/locomotion_config.hpp"
+#include "firmware/control/mpc_handoff.hpp"
 #include "firmware/estimation/euler_zyx.hpp"
 #include "firmware/estimation/state_estimator.hpp"
 #include "firmware/gait/gait_scheduler.hpp"
@@ -45,8 +46,11 @@ struct LocomotionStatus {
   bool footstep_planned = false;                      // TVR ran this tick
   bool footstep_clamped = false;                      // ... and the stepping region moved its footstep
   Eigen::Vector2d unclamped_footstep = Eigen::Vector2d::Zero();
-  mpc::MpcStatus mpc = mpc::MpcStatus::kDisabled;
-  bool mpc_solved = false;                            // the MPC ran this tick
+  mpc::MpcStatus mpc = mpc::MpcStatus::kDisabled;    // of the last result applied
+  bool mpc_solved = false;                            // an MPC request was posted this tick (solved inline or not)
+  bool mpc_applied = false;                           // an MPC result was applied this tick
+  std::uint64_t mpc_sequence = 0;                     // the last request posted
+  std::uint64_t mpc_late_results = 0;                 // results that were not there when due (external solves)
   std::array<Eigen::Vector3d, kFeet> mpc_force{};
   std::array<Eigen::Vector3d, kFeet> wbc_force{};
   double min_collision_distance = 0.0;                // m, over the capsule pairs given to the RMPs
@@ -70,6 +74,7 @@ class BipedLocomotionController {
   using Commands = io::CommandFrame<kJoints>;
   using Status = LocomotionStatus<kFeet>;
   using Estimate = estimation::StateEstimate<Robot>;
+  using MpcRequest = control::MpcRequest<kMpcHorizon>;
 
   BipedLocomotionController() { applyConfig(LocomotionConfig{}); }
 
@@ -87,6 +92,25 @@ class BipedLocomotionController {
   }
   void resetSafety() { supervisor_.reset(); }
 
+  // Start-up only: who solves the MPC (mpc_handoff.hpp). With kExternal, after each update() a caller takes
+  // newMpcRequest() (non-null on the tick a request was posted), solves it with solveMpcRequest() on an MPC
+  // configured like this one (config().mpc, config().srb) and hands the result back with offerMpcResult()
+  // before the tick it is due (mpcResultAwaited() tells a lockstep caller to wait for it).
+  void setMpcExecution(MpcExecution execution) { mpc_execution_ = execution; }
+  [[nodiscard]] MpcExecution mpcExecution() const { return mpc_execution_; }
+  [[nodiscard]] const MpcRequest* newMpcRequest() const { return request_posted_ ? &mpc_request_ : nullptr; }
+  // Takes a result that answers the outstanding request; returns false (and ignores it) otherwise.
+  bool offerMpcResult(const MpcResult& result) {
+    if (!mpc_outstanding_ || result.sequence != mpc_request_.sequence || held_valid_) return false;
+    held_result_ = result;
+    held_valid_ = true;
+    return true;
+  }
+  // True when the next update() is due to apply a result that has not been handed back yet.
+  [[nodiscard]] bool mpcResultAwaited() const {
+    return started_ && mpc_outstanding_ && !held_valid_ && tick_ >= mpc_due_tick_;
+  }
+
   // One control tick.
   ControllerResult update(const Sensors& sensors, Commands& commands) {
     const double t = 1e-9 * static_cast<double>(sensors.timestamp_ns);
@@ -94,6 +118,8 @@ class BipedLocomotionController {
     st.time = t;
     st.footstep_planned = false;
     st.mpc_solved = false;
+    st.mpc_applied = false;
+    request_posted_ = false;
     commands.timestamp_ns = sensors.timestamp_ns;
 
     if (!started_) start(sensors);
@@ -140,6 +166,7 @@ class BipedLocomotionController {
     st.result = safety != safety::SafetyState::kRunning ? ControllerResult::kSafetyStop
                 : wbc_ok                                ? ControllerResult::kOk
                                                         : ControllerResult::kWbcFailed;
+    ++tick_;
     return st.result;
   }
 
@@ -164,6 +191,10 @@ class BipedLocomotionController {
     if (!planning::SwingTrajectory::validate(c.swing)) return "invalid swing trajectory parameters";
     if (!(c.body_height > 0.1 && c.body_height < 1.0)) return "body_height must lie in (0.1, 1.0) m";
     if (c.mpc_period_ticks < 1) return "mpc_period_ticks must be >= 1";
+    // One request in flight at a time: a result must be due before the next request is posted.
+    if (c.mpc_latency_ticks < 0 || c.mpc_latency_ticks >= c.mpc_period_ticks) {
+      return "mpc latency_ticks must lie in [0, period_ticks - 1]";
+    }
     if (c.num_collision_pairs < 0 || c.num_collision_pairs > kMaxCollisionPairs) {
       return "too many collision pairs for this build";
     }
@@ -210,6 +241,13 @@ class BipedLocomotionController {
     mpc_.reset();
     mpc_forces_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
     ticks_since_mpc_ = config_.mpc_period_ticks;  // solve on the first tick
+    tick_ = 0;
+    mpc_request_ = MpcRequest{};
+    mpc_outstanding_ = false;
+    held_valid_ = false;
+    request_posted_ = false;
+    status_.mpc_sequence = 0;
+    status_.mpc_late_results = 0;
     reference_initialized_ = false;
     ground_height_ = 0.0;
     was_in_contact_ = {true, true};
@@ -299,36 +337,51 @@ class BipedLocomotionController {
     }
   }
 
+  // Posts an MPC request once per mpc_period_ticks and applies each result mpc_latency_ticks later (solved inline,
+  // or handed back by an external solver; a result that is late is applied when it arrives and counted).
   void updateMpc(const gait::GaitState& gs, const Estimate& e, Status& st) {
-    st.mpc = config_.mpc.enabled ? st.mpc : mpc::MpcStatus::kDisabled;
     if (!config_.mpc.enabled) {
+      st.mpc = mpc::MpcStatus::kDisabled;
       mpc_forces_ = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
       st.mpc_force = mpc_forces_;
       return;
     }
-    if (++ticks_since_mpc_ < config_.mpc_period_ticks) {
-      // Between solves, a foot that has left the ground gets no force.
+    if (++ticks_since_mpc_ >= config_.mpc_period_ticks) {
+      ticks_since_mpc_ = 0;
+      if (gait_.contactSchedule(config_.mpc.dt, config_.mpc.horizon_steps, mpc_request_.schedule)) {
+        postMpcRequest(gs, e);
+        st.mpc_solved = true;
+        st.mpc_sequence = mpc_request_.sequence;
+      }
+    }
+    applyDueMpcResult(st);
+    if (!st.mpc_applied) {
+      // Between results, a foot that has left the ground gets no force.
       for (int f = 0; f < kFeet; ++f) {
         if (!gs.feet[f].in_contact) mpc_forces_[f].setZero();
       }
-      st.mpc_force = mpc_forces_;
-      return;
     }
-    ticks_since_mpc_ = 0;
-    if (!gait_.contactSchedule(config_.mpc.dt, config_.mpc.horizon_steps, schedule_)) return;
-    mpc::SrbState s;
+    st.mpc_force = mpc_forces_;
+  }
+
+  void postMpcRequest(const gait::GaitState& gs, const Estimate& e) {
+    MpcRequest& r = mpc_request_;
+    ++r.sequence;
+    mpc::SrbState& s = r.state;
     s.position = data_.com_position;
     s.rpy = Eigen::Vector3d(e.roll, e.pitch, e.yaw);
     s.angular_velocity = e.base_rotation * e.angular_velocity;
     s.linear_velocity = data_.com_velocity;
-    mpc::MpcCommand c;
+    mpc::MpcCommand& c = r.command;
+    c = mpc::MpcCommand{};
     // x/y carry no weight in the MPC (foot placement steers the CoM), but the reference CoM is where the lever
     // arms are linearised: the current CoM is a far better point than a fixed one the body sways +-10 cm about.
     c.position = config_.mpc_reference_at_com ? Eigen::Vector2d(data_.com_position.template head<2>()) : reference_xy_;
     c.velocity = gs.commanded_velocity;
     c.height = com_height_command_;
     c.yaw = 0.0;
-    mpc::MpcFootholds footholds;
+    mpc::MpcFootholds& footholds = r.footholds;
+    footholds.num_planned = {0, 0};  // (planned entries past num_planned are never read)
     for (int f = 0; f < kFeet; ++f) {
       footholds.current[f] = gs.feet[f].in_contact ? data_.foot_position[f] : status_.swing_target[f];
       footholds.current[f].z() = ground_height_;
@@ -342,10 +395,28 @@ class BipedLocomotionController {
             Eigen::Vector3d(p.position.x(), p.position.y(), ground_height_);
       }
     }
-    st.mpc = mpc_.update(s, c, schedule_, footholds, mpc_output_);
-    st.mpc_solved = true;
-    mpc_forces_ = mpc_output_.forces;
-    st.mpc_force = mpc_forces_;
+    mpc_outstanding_ = true;
+    held_valid_ = false;
+    mpc_due_tick_ = tick_ + config_.mpc_latency_ticks;
+    if (mpc_execution_ == MpcExecution::kInline) {
+      solveMpcRequest(mpc_, r, mpc_output_, held_result_);
+      held_valid_ = true;
+    } else {
+      request_posted_ = true;
+    }
+  }
+
+  void applyDueMpcResult(Status& st) {
+    if (!mpc_outstanding_ || tick_ < mpc_due_tick_) return;
+    if (!held_valid_) {
+      if (tick_ == mpc_due_tick_) ++st.mpc_late_results;
+      return;
+    }
+    mpc_forces_ = held_result_.forces;
+    st.mpc = held_result_.status;
+    st.mpc_applied = true;
+    mpc_outstanding_ = false;
+    held_valid_ = false;
   }
 
   void buildWbcCommand(const gait::GaitState& gs, const Estimate& e, double t) {
@@ -448,8 +519,16 @@ class BipedLocomotionController {
   Estimate estimate_used_{};
   typename Wbc::Command wbc_command_{};
   typename Wbc::Output wbc_output_{};
-  typename Mpc::Schedule schedule_{};
   typename Mpc::Output mpc_output_{};
+  // MPC hand-off (mpc_handoff.hpp): the request in flight, the result held until its tick.
+  MpcExecution mpc_execution_ = MpcExecution::kInline;
+  MpcRequest mpc_request_{};
+  MpcResult held_result_{};
+  bool mpc_outstanding_ = false;   // a request was posted and its result not yet applied
+  bool held_valid_ = false;        // held_result_ answers it
+  bool request_posted_ = false;    // this tick (external execution)
+  std::int64_t mpc_due_tick_ = 0;
+  std::int64_t tick_ = 0;          // controller ticks since start
   planning::TvrOutput tvr_output_{};
   std::array<Eigen::Vector3d, kFeet> mpc_forces_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Status status_{};

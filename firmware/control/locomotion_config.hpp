@@ -28,6 +28,9 @@ struct LocomotionConfig {
   mpc::MpcParameters mpc{};
   mpc::SrbParameters srb{};
   int mpc_period_ticks = 5;            // control ticks between MPC solves (5 x 2 ms = 10 ms)
+  // Control ticks between the state an MPC solve starts from and the tick its forces are applied (0: the same
+  // tick). The robot solves on its own thread, so it needs at least one; the simulator applies the same delay.
+  int mpc_latency_ticks = 0;
   bool mpc_reference_at_com = false;   // MPC x/y reference (lever-arm linearisation point): current CoM, else fixed
   bool tvr_model_com_velocity = false; // TVR CoM velocity: the model's (from the estimate), else the planner's
   bool tvr_heading_from_yaw = false;   // TVR heading frame: the estimated yaw, else the world frame

@@ -65,6 +65,7 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
   }
   c.mpc.force_weights.setConstant(f.getDouble("mpc.force_weight", c.mpc.force_weights.x(), 1e-12, 1e3));
   c.mpc_period_ticks = f.getInt("mpc.period_ticks", c.mpc_period_ticks, 1, 1000);
+  c.mpc_latency_ticks = f.getInt("mpc.latency_ticks", c.mpc_latency_ticks, 0, 999);
   c.mpc_reference_at_com = f.getBool("mpc.reference_at_com", c.mpc_reference_at_com);
   c.srb.mass = f.getDouble("mpc.mass", c.srb.mass, 0.1, 1000.0);
   c.srb.inertia(0, 0) = f.getDouble("mpc.inertia_xx", c.srb.inertia(0, 0), 1e-6, 100.0);

@@ -205,4 +205,20 @@ std::size_t encodeMipImuPacket(const Eigen::Vector3f& accel_g, const Eigen::Vect
   return total;
 }
 
+std::size_t encodeImuSample(const io::ImuSample& sample, const MipImuSettings& settings, std::uint8_t* out,
+                            std::size_t capacity) {
+  if (!sample.orientation.coeffs().allFinite() || !sample.angular_velocity.allFinite() ||
+      !sample.linear_acceleration.allFinite()) {
+    return 0;
+  }
+  const Eigen::Quaterniond sensor_from_body = settings.body_from_sensor.conjugate();
+  const Eigen::Quaterniond ned_from_sensor =
+      (settings.world_from_ned.conjugate() * sample.orientation.normalized() * settings.body_from_sensor).normalized();
+  const Eigen::Vector3f gyro = (sensor_from_body * sample.angular_velocity).cast<float>();
+  const Eigen::Vector3f accel_g = (sensor_from_body * sample.linear_acceleration / kStandardGravity).cast<float>();
+  const Eigen::Vector4f q(static_cast<float>(ned_from_sensor.w()), static_cast<float>(ned_from_sensor.x()),
+                          static_cast<float>(ned_from_sensor.y()), static_cast<float>(ned_from_sensor.z()));
+  return encodeMipImuPacket(accel_g, gyro, q, nullptr, out, capacity);
+}
+
 }  // namespace rmpwbc::hal::imu

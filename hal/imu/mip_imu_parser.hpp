@@ -106,4 +106,11 @@ std::size_t encodeMipImuPacket(const Eigen::Vector3f& accel_g, const Eigen::Vect
                                const Eigen::Vector4f& quaternion_wxyz, const MipImuExtra* extra,
                                std::uint8_t* out, std::size_t capacity);
 
+// The inverse of the parser's conversion: the packet a sensor mounted as `settings` says would send for `sample`
+// (body-frame rates and specific force, body-to-world orientation), in single precision as the device sends it.
+// Used by the simulator so that the controller's IMU input passes through the same bytes and parser as on the
+// robot. Returns the packet size, 0 if `capacity` is too small or the sample is not finite.
+std::size_t encodeImuSample(const io::ImuSample& sample, const MipImuSettings& settings, std::uint8_t* out,
+                            std::size_t capacity);
+
 }  // namespace rmpwbc::hal::imu

@@ -96,6 +96,8 @@ struct MotorBusDiagnostics {
   CodecError last_codec_error = CodecError::kNone;
   can::CanStatus last_transport_status = can::CanStatus::kOk;
   std::array<std::uint32_t, kJoints> consecutive_stale{};  // ticks since each motor last answered
+  std::array<std::uint64_t, kJoints> stale_reads{};        // per motor: ticks without a reply (timeouts)
+  std::array<std::uint64_t, kJoints> clamped{};            // per motor: commands with a field clamped
   std::array<std::uint8_t, kJoints> temperature{};         // last reported, 8-byte replies only
   std::array<std::uint8_t, kJoints> error_code{};          // last reported, 8-byte replies only
 };
@@ -157,6 +159,41 @@ class MotorBus {
     return MotorBusStatus::kOk;
   }
 
+  // Start-up check that every motor is there, without enabling any: sends "exit motor mode" (which a motor
+  // answers with its state and which leaves it off) to each motor and collects replies, waiting at most
+  // `timeout` for each next one. `answered[j]` tells which did; the replies also set the joints' last-known
+  // state. Inactive only. kStale when some motor stayed silent.
+  MotorBusStatus probe(std::chrono::microseconds timeout, std::array<bool, static_cast<std::size_t>(kJoints)>& answered) {
+    answered.fill(false);
+    if (state_ != MotorBusState::kInactive) return MotorBusStatus::kWrongState;
+    drain();
+    for (std::size_t j = 0; j < mapping_.size(); ++j) {
+      if (!sendSpecial(j, SpecialCommand::kExitMotorMode)) return enterFault();
+    }
+    int missing = kJoints;
+    const int max_frames = kJoints * settings_.max_frames_per_motor;
+    for (int n = 0; n < max_frames && missing > 0; ++n) {
+      can::CanFrame received;
+      const can::CanStatus status = transport_.receive(received, timeout);
+      diagnostics_.last_transport_status = status;
+      if (status == can::CanStatus::kTimeout) break;
+      if (status == can::CanStatus::kBusError) {
+        ++diagnostics_.transport_errors;
+        return enterFault();
+      }
+      if (status != can::CanStatus::kOk) {
+        ++diagnostics_.malformed_frames;
+        continue;
+      }
+      const int joint = acceptReply(received);
+      if (joint >= 0 && !answered[static_cast<std::size_t>(joint)]) {
+        answered[static_cast<std::size_t>(joint)] = true;
+        --missing;
+      }
+    }
+    return missing == 0 ? MotorBusStatus::kOk : MotorBusStatus::kStale;
+  }
+
   // Sets the current position of one motor as its zero (calibration; inactive only). The motor is busy for
   // about 1.5 s afterwards (data sheet).
   MotorBusStatus setZero(int joint) {
@@ -212,6 +249,7 @@ class MotorBus {
         flags |= io::kFaultJointStale;
         ++diagnostics_.consecutive_stale[j];
         ++diagnostics_.stale_joint_reads;
+        ++diagnostics_.stale_reads[j];
         any_stale = true;
       }
       if (diagnostics_.error_code[j] != 0) {
@@ -259,7 +297,10 @@ class MotorBus {
         can::CanFrame frame;
         const PackResult packed = packCommand(m.motor_id, mit, *ranges_[j], frame);
         if (packed.ok()) {
-          if (packed.clamped != kClampedNone) ++diagnostics_.clamped_commands;
+          if (packed.clamped != kClampedNone) {
+            ++diagnostics_.clamped_commands;
+            ++diagnostics_.clamped[j];
+          }
           sent = sendFrame(frame);
         } else {
           diagnostics_.last_codec_error = packed.error;

@@ -10,4 +10,4 @@ target_compile_definitions(rmpwbc_pat_scenarios PRIVATE
                            RMPWBC_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/sim_host/config/pat.cfg")
 
 add_executable(pat-sim pat_sim_main.cpp)
-target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios)
+target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios rmpwbc::hil)

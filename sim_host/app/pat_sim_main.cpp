@@ -15,6 +15,7 @@
 #include "sim_host/app/pat_push_sweep_outputs.hpp"
 #include "sim_host/app/pat_scenarios.hpp"
 #include "sim_host/app/progress_line.hpp"
+#include "sim_host/hil/pat_hil_server.hpp"
 
 namespace {
 
@@ -26,6 +27,7 @@ constexpr const char* kUsage =
     "                        RMPs, WBIC) through the HAL motor bus and the emulated MIT-mode motors\n"
     "  push                  as step, with one push on the base; --strategy baseline|proposed|no-avoidance\n"
     "  stand                 Pat holds a standing equilibrium (placeholder joint-PD + LQR balance controller)\n"
+    "  hil                   serve the world to a separate pat-firmware process (pat-sim hil --help)\n"
     "  sweep                 the paper's push-recovery experiment (Table I, Fig. 4(c)): one push run per force,\n"
     "                        direction, instant, strategy and seed; writes sweep.csv, .json, .svg, prints Table I\n"
     "options:\n"
@@ -161,6 +163,7 @@ int main(int argc, char** argv) {
   using namespace rmpwbc::sim;
   if (argc < 2) fail("no scenario given");
   if (std::string(argv[1]) == "sweep") return runSweep(argc, argv);
+  if (std::string(argv[1]) == "hil") return runHilCommand(argc, argv);
   std::string scenario;
   std::string out;
   StandScenarioOptions o;

@@ -37,16 +37,20 @@ class EmulatedMotorSet {
     hal::can::CanFrame frame;
     for (int n = 0; n < kMaxFramesPerCall; ++n) {
       if (transport_.receive(frame, std::chrono::microseconds{0}) != hal::can::CanStatus::kOk) break;
-      bool taken = false;
-      for (auto& motor : motors_) {
-        if (motor.mapping().motor_id == frame.id) {
-          motor.handleFrame(frame);
-          taken = true;
-          break;
-        }
-      }
-      if (!taken) ++unknown_frames_;
+      dispatch(frame);
     }
+  }
+
+  // Hands one frame to the motor it is addressed to; false (and counted) when no motor has its id.
+  bool dispatch(const hal::can::CanFrame& frame) {
+    for (auto& motor : motors_) {
+      if (motor.mapping().motor_id == frame.id) {
+        motor.handleFrame(frame);
+        return true;
+      }
+    }
+    ++unknown_frames_;
+    return false;
   }
 
   void sendReplies() {

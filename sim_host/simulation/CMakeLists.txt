@@ -3,4 +3,4 @@
 add_library(rmpwbc_sim STATIC run_recorder.cpp)
 add_library(rmpwbc::sim ALIAS rmpwbc_sim)
 target_link_libraries(rmpwbc_sim PUBLIC rmpwbc_options rmpwbc::sim_world rmpwbc::sim_sensors rmpwbc::sim_detectors
-                      rmpwbc::sim_motors rmpwbc::hal_motor rmpwbc::hal_can rmpwbc::loop_runner rmpwbc::io)
+                      rmpwbc::sim_motors rmpwbc::hal_motor rmpwbc::hal_can rmpwbc::hal_imu rmpwbc::loop_runner rmpwbc::io)

@@ -25,6 +25,7 @@
 #include "firmware/control/loop_runner.hpp"
 #include "firmware/io/command_frame.hpp"
 #include "firmware/io/sensor_frame.hpp"
+#include "hal/imu/mip_imu_parser.hpp"
 #include "sim_host/detectors/fall_detector.hpp"
 #include "sim_host/detectors/self_collision_detector.hpp"
 #include "sim_host/sensors/gaussian_noise.hpp"
@@ -43,6 +44,9 @@ struct SimulationSettings {
   FallDetectorSettings fall;
   std::uint64_t seed = 1;         // the run's seed; each noise stream derives its own (deriveSeed)
   bool self_collision_every_step = true;  // else once per control tick
+  // The controller's IMU sample passes through the robot's MIP encoding and parser (single-precision floats, as
+  // the device sends them), so the in-process run sees exactly what pat-firmware sees in hardware-in-the-loop.
+  bool imu_through_mip = true;
 };
 
 // Seed streams of one run.
@@ -97,6 +101,7 @@ class Simulation {
     world_.core().setTime(0);
     world_.setJointTorques(JointVector::Zero());
     tick_ = 0;
+    base_held_ = false;
     q_ = q;
     v_ = v;
     q_.template segment<4>(3).normalize();
@@ -147,6 +152,11 @@ class Simulation {
       world_.setJointTorques(tau);
       world_.step();
       world_.getState(q_, v_);
+      if (base_held_) {
+        q_.template head<7>() = held_base_;
+        v_.template head<6>().setZero();
+        world_.setState(q_, v_);
+      }
       if (settings_.self_collision_every_step || s + 1 == substeps_) checkSelfCollision();
     }
     last_tau_ = tau;
@@ -165,6 +175,12 @@ class Simulation {
   [[nodiscard]] const JointVector& appliedTorques() const { return last_tau_; }  // last physics step's
   [[nodiscard]] const Commands& lastCommands() const { return last_commands_; }
   [[nodiscard]] const Sensors& lastSensors() const { return last_sensors_; }
+  // This tick's IMU and mocap samples as the emulators produced them (before any encoding): what the
+  // hardware-in-the-loop server sends to the robot program.
+  [[nodiscard]] const io::ImuSample& imuSample() const { return imu_sample_; }
+  [[nodiscard]] const io::MocapSample& mocapSample() const { return mocap_sample_; }
+  // Hardware-in-the-loop HOLD: the base kept at its pose (as held by a person or a stand) while the joints move.
+  void holdBase(bool held) { base_held_ = held; held_base_ = q_.template head<7>(); }
   [[nodiscard]] Eigen::Vector3d footForce(int foot) const { return world_.core().footForce(foot); }
   [[nodiscard]] const SelfCollisionDetector& selfCollisions() const { return collisions_; }
   [[nodiscard]] const FallDetector& fall() const { return fall_; }
@@ -204,9 +220,21 @@ class Simulation {
   ActuationStatus readSensors(Sensors& frame) {
     const ActuationStatus status =
         actuation_->read(frame, q_.template tail<kJoints>(), v_.template tail<kJoints>());
-    frame.imu = imu_sample_;
+    frame.imu = settings_.imu_through_mip ? throughMip(imu_sample_) : imu_sample_;
     frame.mocap = mocap_sample_;
     return status;
+  }
+
+  static io::ImuSample throughMip(const io::ImuSample& sample) {
+    std::array<std::uint8_t, hal::imu::kMipMaxPacketSize> bytes{};
+    const hal::imu::MipImuSettings mip{};
+    const std::size_t n = hal::imu::encodeImuSample(sample, mip, bytes.data(), bytes.size());
+    io::ImuSample parsed;
+    if (n == 0 || hal::imu::parseMipImuPacket(bytes.data(), n, mip, sample.timestamp_ns, parsed) !=
+                      hal::imu::ImuParseError::kNone) {
+      return io::ImuSample{};  // not valid: what the robot's parser would have made of it
+    }
+    return parsed;
   }
 
   void checkSelfCollision() {
@@ -235,6 +263,8 @@ class Simulation {
   Eigen::Vector3d base_velocity_world_ = Eigen::Vector3d::Zero();
   io::ImuSample imu_sample_;
   io::MocapSample mocap_sample_;
+  bool base_held_ = false;
+  Eigen::Matrix<double, 7, 1> held_base_ = Eigen::Matrix<double, 7, 1>::Zero();
   Commands last_commands_{};
   Sensors last_sensors_{};
   std::array<Eigen::Vector3d, kBodies> origins_{};

@@ -1,0 +1,238 @@
+#include "firmware/app/nonrealtime_service.hpp"
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <sstream>
+
+#include "firmware/safety/safety_supervisor.hpp"
+
+namespace rmpwbc::app {
+namespace {
+
+const char* yesNo(bool b) { return b ? "yes" : "no"; }
+
+double us(std::int64_t ns) { return 1e-3 * static_cast<double>(ns); }
+
+}  // namespace
+
+NonRealtimeService::NonRealtimeService(const RobotConfig& config, RecordRing& records, CommandRing& commands)
+    : config_(config),
+      records_(records),
+      commands_(commands),
+      tick_total_(std::make_unique<hal::rt::ExecutionHistogram<>>()),
+      tick_read_(std::make_unique<hal::rt::ExecutionHistogram<>>()),
+      tick_control_(std::make_unique<hal::rt::ExecutionHistogram<>>()),
+      tick_write_(std::make_unique<hal::rt::ExecutionHistogram<>>()),
+      wake_(std::make_unique<hal::rt::ExecutionHistogram<>>()) {}
+
+NonRealtimeService::~NonRealtimeService() { stop(); }
+
+std::string NonRealtimeService::open() {
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  const std::string& path = config_.operator_socket;
+  std::memcpy(address.sun_path, path.c_str(), path.size());
+  struct stat info {};
+  if (::lstat(path.c_str(), &info) == 0) {
+    if (!S_ISSOCK(info.st_mode)) return "operator socket " + path + ": exists and is not a socket";
+    ::unlink(path.c_str());  // left by an earlier run
+  }
+  fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) return "operator socket: socket(): " + std::string(std::strerror(errno));
+  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0) {
+    const std::string e = std::strerror(errno);
+    ::close(fd_);
+    fd_ = -1;
+    return "operator socket " + path + ": bind(): " + e + " (does the folder exist and is it writable?)";
+  }
+  if (config_.log_path != "none") {
+    log_ = std::fopen(config_.log_path.c_str(), "w");
+    if (log_ == nullptr) return "log " + config_.log_path + ": " + std::strerror(errno);
+    writeLogHeader();
+  }
+  return {};
+}
+
+void NonRealtimeService::start() {
+  running_.store(true);
+  thread_ = std::thread([this] { loop(); });
+}
+
+void NonRealtimeService::stop() {
+  if (running_.exchange(false) && thread_.joinable()) thread_.join();
+  drainRecords();
+  if (log_ != nullptr) {
+    std::fclose(log_);
+    log_ = nullptr;
+  }
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(config_.operator_socket.c_str());
+    fd_ = -1;
+  }
+}
+
+ServiceCounters NonRealtimeService::counters() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return counters_;
+}
+
+void NonRealtimeService::loop() {
+  char buffer[256];
+  while (running_.load()) {
+    pollfd p{fd_, POLLIN, 0};
+    const int ready = ::poll(&p, 1, 5);
+    if (ready > 0 && (p.revents & POLLIN) != 0) {
+      sockaddr_un peer{};
+      socklen_t peer_len = sizeof(peer);
+      const ssize_t n = ::recvfrom(fd_, buffer, sizeof(buffer) - 1, 0, reinterpret_cast<sockaddr*>(&peer), &peer_len);
+      if (n >= 0) {
+        std::string request(buffer, static_cast<std::size_t>(n));
+        while (!request.empty() && (request.back() == '\n' || request.back() == ' ')) request.pop_back();
+        std::string reply;
+        handleRequest(request, reply);
+        ::sendto(fd_, reply.data(), reply.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer), peer_len);
+      }
+    }
+    drainRecords();
+  }
+}
+
+void NonRealtimeService::handleRequest(const std::string& request, std::string& reply) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.operator_requests;
+  }
+  if (request == "status") {
+    reply = statusText();
+    return;
+  }
+  if (request.rfind("result ", 0) == 0) {
+    const std::uint32_t n = static_cast<std::uint32_t>(std::strtoul(request.c_str() + 7, nullptr, 10));
+    drainRecords();
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (n == 0 || n >= next_sequence_) reply = "error: no command " + request.substr(7);
+    else if (n > last_result_sequence_) reply = "pending";
+    else if (n == last_result_sequence_) reply = last_result_;
+    else reply = "error: result of command " + std::to_string(n) + " no longer kept (only the last)";
+    return;
+  }
+  OperatorMessage message;
+  std::string error;
+  if (!parseOperatorCommand(request, message, error)) {
+    reply = "error: " + error + " (commands: status, hold, step, stop, damp, off, zero <joint>, result <n>)";
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  message.sequence = next_sequence_;
+  if (!commands_.push(message)) {
+    reply = "error: command queue full (the control thread is not taking commands)";
+    return;
+  }
+  ++next_sequence_;
+  reply = "queued " + std::to_string(message.sequence);
+}
+
+void NonRealtimeService::drainRecords() {
+  TickLogRecord r;
+  while (records_.pop(r)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_.records;
+    tick_total_->record(r.total_ns);
+    tick_read_->record(r.read_ns);
+    tick_control_->record(r.control_ns);
+    tick_write_->record(r.write_ns);
+    if (config_.loop_mode == LoopMode::kRealtime) wake_->record(r.wake_latency_ns);
+    if (r.overrun) ++overruns_;
+    if (r.command != OperatorCommand::kNone) {
+      last_result_sequence_ = r.command_sequence;
+      last_result_ = r.command_result.data();
+    }
+    latest_ = r;
+    have_latest_ = true;
+    if (log_ != nullptr && r.tick % static_cast<std::uint64_t>(config_.log_every_ticks) == 0) {
+      writeLogLine(r);
+      ++counters_.log_lines;
+    }
+  }
+}
+
+std::string NonRealtimeService::statusText() {
+  std::string extra = extra_status_ ? extra_status_() : std::string();
+  std::lock_guard<std::mutex> lock(mutex_);
+  const TickLogRecord& r = latest_;
+  std::ostringstream s;
+  s << "state: " << toString(r.state) << "\n";
+  s << "reason: " << (have_latest_ ? r.reason.data() : "start-up") << "\n";
+  s << "fault_latched: " << yesNo(r.fault_latched) << "\n";
+  s << "loop: " << (config_.loop_mode == LoopMode::kLockstep ? "lockstep" : "realtime") << "\n";
+  s << "tick: " << r.tick << "\n";
+  s << "time_s: " << 1e-9 * static_cast<double>(r.time_ns) << "\n";
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  s << "tick_us: p50 " << us(tick_total_->p50Ns()) << " p99 " << us(tick_total_->p99Ns()) << " max "
+    << us(tick_total_->maxNs()) << "\n";
+  s << "tick_control_us: p50 " << us(tick_control_->p50Ns()) << " p99 " << us(tick_control_->p99Ns()) << " max "
+    << us(tick_control_->maxNs()) << "\n";
+  s << "wake_latency_us: p50 " << us(wake_->p50Ns()) << " p99 " << us(wake_->p99Ns()) << " max "
+    << us(wake_->maxNs()) << "\n";
+  s << "overruns: " << overruns_ << "\n";
+  s << "control_thread_allocations: " << r.control_thread_allocations << "\n";
+  s << "frames_sent: " << r.frames_sent << "\n";
+  s << "frames_received: " << r.frames_received << "\n";
+  s << "replies_received: " << r.replies_received << "\n";
+  s << "stale_joint_reads: " << r.stale_joint_reads << "\n";
+  s << "clamped_commands: " << r.clamped_commands << "\n";
+  s << "transport_errors: " << r.transport_errors << "\n";
+  s << "unknown_id_frames: " << r.unknown_id_frames << "\n";
+  s << "malformed_frames: " << r.malformed_frames << "\n";
+  for (int j = 0; j < kLogJoints; ++j) {
+    s << "motor " << config_.joints[static_cast<std::size_t>(j)].motor_id << " ("
+      << config_.joints[static_cast<std::size_t>(j)].joint_name << "): stale_now " << r.consecutive_stale[static_cast<std::size_t>(j)]
+      << "\n";
+  }
+  s << "imu_packets: " << r.imu_packets << " (rejected " << r.imu_rejected << ")\n";
+  s << "mocap_packets: " << r.mocap_accepted << " (rejected " << r.mocap_rejected << ", lost " << r.mocap_lost << ")\n";
+  s << "fault_flags: 0x" << std::hex << r.fault_flags << std::dec << "\n";
+  s << "controller_safety: " << safety::toString(static_cast<safety::SafetyState>(r.safety_state)) << " ("
+    << safety::toString(static_cast<safety::FaultReason>(r.safety_reason)) << ")\n";
+  s << "mpc_requests: " << r.mpc_sequence << " (late " << r.mpc_late_results << ")\n";
+  s << "log_records: " << counters_.records << " (dropped " << records_.dropped() << ")\n";
+  s << extra;
+  return s.str();
+}
+
+void NonRealtimeService::writeLogHeader() {
+  std::fprintf(log_, "# pat-firmware log, one line per tick (interim format; see firmware/app/README.md)\n");
+  std::fprintf(log_, "tick,time_s,state,fault_flags,wake_latency_us,tick_us,control_us");
+  for (const char* prefix : {"q", "qd", "tau", "q_des", "qd_des", "kp", "kd", "tau_ff"}) {
+    for (int j = 0; j < kLogJoints; ++j) std::fprintf(log_, ",%s%d", prefix, j);
+  }
+  std::fprintf(log_, ",imu_qw,imu_qx,imu_qy,imu_qz,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,mocap_x,mocap_y,mocap_z,"
+                     "mocap_vx,mocap_vy,mocap_vz,est_x,est_y,est_z,est_vx,est_vy,est_vz,gait_phase,safety,"
+                     "min_collision_distance,mpc_requests,mpc_late\n");
+}
+
+void NonRealtimeService::writeLogLine(const TickLogRecord& r) {
+  std::fprintf(log_, "%llu,%.6f,%s,%u,%.1f,%.1f,%.1f", static_cast<unsigned long long>(r.tick),
+               1e-9 * static_cast<double>(r.time_ns), toString(r.state), r.fault_flags, us(r.wake_latency_ns),
+               us(r.total_ns), us(r.control_ns));
+  for (const auto* a : {&r.q, &r.qd, &r.tau, &r.q_des, &r.qd_des, &r.kp, &r.kd, &r.tau_ff}) {
+    for (double v : *a) std::fprintf(log_, ",%.6g", v);
+  }
+  for (double v : r.imu_quaternion) std::fprintf(log_, ",%.6g", v);
+  for (const auto* a : {&r.imu_gyro, &r.imu_accel, &r.mocap_position, &r.mocap_velocity, &r.estimated_base_position,
+                        &r.estimated_base_velocity}) {
+    for (double v : *a) std::fprintf(log_, ",%.6g", v);
+  }
+  std::fprintf(log_, ",%u,%u,%.6g,%llu,%llu\n", r.gait_phase, r.safety_state, r.min_collision_distance,
+               static_cast<unsigned long long>(r.mpc_sequence), static_cast<unsigned long long>(r.mpc_late_results));
+}
+
+}  // namespace rmpwbc::app

@@ -1,0 +1,79 @@
+// Everything of pat-firmware that must not run on the control thread, on one ordinary thread: it drains the
+// control thread's per-tick records (lock-free ring; a full ring drops records and counts them, it never blocks
+// the tick), keeps the timing histograms, writes the log, and serves the operator's socket (operator_channel.hpp).
+// Commands go the other way through a second ring and are taken by the control thread at its next tick.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "firmware/app/operator_channel.hpp"
+#include "firmware/app/robot_config.hpp"
+#include "firmware/app/tick_log_record.hpp"
+#include "hal/rt/execution_histogram.hpp"
+#include "hal/rt/spsc_ring.hpp"
+
+namespace rmpwbc::app {
+
+using RecordRing = hal::rt::SpscRing<TickLogRecord, 1024>;
+using CommandRing = hal::rt::SpscRing<OperatorMessage, 16>;
+
+struct ServiceCounters {
+  std::uint64_t records = 0;
+  std::uint64_t log_lines = 0;
+  std::uint64_t operator_requests = 0;
+};
+
+class NonRealtimeService {
+ public:
+  NonRealtimeService(const RobotConfig& config, RecordRing& records, CommandRing& commands);
+  ~NonRealtimeService();
+  NonRealtimeService(const NonRealtimeService&) = delete;
+  NonRealtimeService& operator=(const NonRealtimeService&) = delete;
+
+  // Start-up: binds the operator socket and opens the log. Returns an error sentence, or empty.
+  std::string open();
+  void start();
+  // Drains what is left, closes the log and the socket.
+  void stop();
+
+  // Extra lines for the status reply that only the program knows (MPC thread, real-time set-up).
+  void setExtraStatus(std::function<std::string()> extra) { extra_status_ = std::move(extra); }
+  // The status text (also what `pat-ctl status` prints).
+  std::string statusText();
+  [[nodiscard]] ServiceCounters counters();
+
+ private:
+  void loop();
+  void drainRecords();
+  void handleRequest(const std::string& request, std::string& reply);
+  void writeLogHeader();
+  void writeLogLine(const TickLogRecord& r);
+
+  const RobotConfig& config_;
+  RecordRing& records_;
+  CommandRing& commands_;
+  int fd_ = -1;
+  std::FILE* log_ = nullptr;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  std::function<std::string()> extra_status_;
+
+  std::mutex mutex_;  // between this thread and statusText() callers (the main thread at exit)
+  TickLogRecord latest_{};
+  bool have_latest_ = false;
+  std::uint32_t next_sequence_ = 1;
+  std::uint32_t last_result_sequence_ = 0;
+  std::string last_result_;
+  std::unique_ptr<hal::rt::ExecutionHistogram<>> tick_total_, tick_read_, tick_control_, tick_write_, wake_;
+  std::uint64_t overruns_ = 0;
+  ServiceCounters counters_{};
+};
+
+}  // namespace rmpwbc::app

@@ -1,0 +1,482 @@
+#include "firmware/app/pat_robot.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <thread>
+
+#include "firmware/control/locomotion_config_file.hpp"
+#include "hal/alloc/heap_allocation_counter.hpp"
+#include "hal/rt/periodic_timer.hpp"
+#include "hal/rt/realtime_setup.hpp"
+#include "hal/socketcan/socketcan_transport.hpp"
+#include "hal/unixcan/unix_can_transport.hpp"
+
+namespace rmpwbc::app {
+namespace {
+
+hal::motor::MotorBusSettings busSettings(const RobotConfig& c) {
+  hal::motor::MotorBusSettings s;
+  s.reply_timeout = std::chrono::microseconds(c.reply_timeout_us);
+  return s;
+}
+
+template <std::size_t N>
+void copyText(std::array<char, N>& out, const char* text) {
+  std::snprintf(out.data(), out.size(), "%s", text);
+}
+
+template <int N>
+void copyVector(std::array<double, N>& out, const Eigen::Matrix<double, N, 1>& v) {
+  for (int i = 0; i < N; ++i) out[static_cast<std::size_t>(i)] = v[i];
+}
+
+}  // namespace
+
+PatRobot::PatRobot(RobotConfig config)
+    : config_(std::move(config)),
+      controller_config_(control::loadLocomotionConfig(config_.controller_config)),
+      controller_(std::make_unique<Controller>()),
+      records_(std::make_unique<RecordRing>()),
+      commands_(std::make_unique<CommandRing>()),
+      service_(config_, *records_, *commands_) {
+  if (const char* error = controller_->setConfig(controller_config_)) {
+    throw std::runtime_error(config_.controller_config + ": " + error);
+  }
+  // The MPC runs on its own thread: its result cannot be applied in the tick that posted the request.
+  if (controller_config_.mpc.enabled && controller_config_.mpc_latency_ticks < 1) {
+    throw std::runtime_error(config_.controller_config +
+                             ": mpc.latency_ticks must be >= 1 for pat-firmware (the MPC solves on its own thread)");
+  }
+  controller_->setMpcExecution(control::MpcExecution::kExternal);
+  mpc_.configure(controller_config_.mpc, controller_config_.srb);
+
+  if (config_.can_kind == CanKind::kUnix) {
+    auto t = std::make_unique<hal::unixcan::UnixCanTransport>();
+    unix_ = t.get();
+    transport_ = std::move(t);
+  } else {
+    auto t = std::make_unique<hal::socketcan::SocketCanTransport>();
+    socketcan_ = t.get();
+    transport_ = std::move(t);
+  }
+  hal::can::CanTransport* bus_transport = transport_.get();
+  if (config_.loop_mode == LoopMode::kLockstep) {
+    lockstep_ = std::make_unique<hal::can::LockstepTransport>(*transport_);
+    bus_transport = lockstep_.get();
+  }
+  bus_ = std::make_unique<hal::motor::MotorBus<kJoints>>(*bus_transport, config_.joints, busSettings(config_));
+  for (auto& j : commands_out_.joints) j = io::JointCommand{};
+}
+
+PatRobot::~PatRobot() {
+  mpc_.stop();
+  service_.stop();
+}
+
+std::string PatRobot::startUp(std::string& report) {
+  if (std::string e = imu_.open(config_.imu_device, config_.imu_baud); !e.empty()) return e;
+  hal::mocap::MocapReceiverSettings mocap_settings;
+  mocap_settings.body_id = static_cast<std::uint16_t>(config_.mocap_body_id);
+  if (std::string e = mocap_.open(config_.mocap_address, config_.mocap_port, mocap_settings); !e.empty()) return e;
+  if (std::string e = service_.open(); !e.empty()) return e;
+  service_.setExtraStatus([this] {
+    char line[160];
+    std::snprintf(line, sizeof line, "mpc_thread: solved %llu, longest solve %.1f us\n",
+                  static_cast<unsigned long long>(mpc_.solved()), 1e-3 * static_cast<double>(mpc_.maxSolveNs()));
+    return std::string(line);
+  });
+
+  hal::rt::RealtimeSettings control;
+  control.lock_memory = true;
+  control.fifo_priority = config_.control_priority;
+  control.cpu = config_.control_cpu;
+  control.require = config_.realtime_required;
+  const hal::rt::RealtimeReport rt = hal::rt::configureRealtime(control);
+  report = "control thread: " + rt.summary();
+  if (!rt.acceptable(control)) return "real-time set-up failed and realtime.required = true:\n" + rt.summary();
+
+  hal::rt::RealtimeSettings worker;
+  worker.fifo_priority = config_.mpc_priority;
+  worker.cpu = config_.mpc_cpu;
+  report += "\nMPC thread: " + mpc_.start(worker, std::chrono::microseconds(100));
+  service_.start();
+  return {};
+}
+
+bool PatRobot::busActive() const { return bus_open_; }
+
+double PatRobot::secondsInState() const {
+  return static_cast<double>(tick_ - lifecycle_.enteredAtTick()) * 1e-6 * config_.period_us;
+}
+
+int PatRobot::run(const std::atomic<int>& stop_signal) {
+  const std::int64_t period_ns = static_cast<std::int64_t>(config_.period_us) * 1000;
+  hal::rt::PeriodicTimer timer{std::chrono::nanoseconds(period_ns)};
+  allocations_at_start_ = hal::alloc::threadHeapAllocations();
+  timer.start();
+  while (true) {
+    const bool shutdown = stop_signal.load(std::memory_order_relaxed) != 0;
+    if (config_.loop_mode == LoopMode::kRealtime) {
+      const hal::rt::PeriodicTimer::Wake wake = timer.waitNext();
+      record_.wake_latency_ns = wake.woke_ns - wake.scheduled_ns;
+      record_.overrun = wake.overrun;
+      record_.missed_deadlines = wake.missed;
+      tick(wake.scheduled_ns, shutdown);
+    } else {
+      // Lockstep: time is the simulator's (one period per tick). Without a bus there is nothing to step with, so
+      // idle at the nominal rate instead of spinning.
+      if (!busActive()) std::this_thread::sleep_for(std::chrono::nanoseconds(period_ns));
+      record_.wake_latency_ns = 0;
+      record_.overrun = false;
+      record_.missed_deadlines = 0;
+      tick(tick_ * period_ns, shutdown);
+    }
+    if (shutdown && lifecycle_.state() == LifecycleState::kOff) break;
+  }
+  return 0;
+}
+
+void PatRobot::tick(std::int64_t now_ns, bool shutdown) {
+  now_ns_ = now_ns;
+  record_.command = OperatorCommand::kNone;
+  const std::int64_t t0 = hal::rt::MonotonicClock::nowNs();
+  readSensors(now_ns);
+  const std::int64_t t1 = hal::rt::MonotonicClock::nowNs();
+
+  takeOperatorCommand();
+  if (shutdown && !shutting_down_) {
+    shutting_down_ = true;
+    // SIGINT/SIGTERM: damping, then exit motor mode, then exit. Only a robot whose motors are on needs damping.
+    const LifecycleState s = lifecycle_.state();
+    if (s == LifecycleState::kConnect) {
+      goOff("signal: shutting down");
+    } else if (motorsEnabled(s) && s != LifecycleState::kStop && s != LifecycleState::kDamping) {
+      lifecycle_.advance(LifecycleState::kStop, tick_, "signal: shutting down");
+    }
+  }
+  switch (lifecycle_.state()) {
+    case LifecycleState::kOff: break;
+    case LifecycleState::kConnect: actConnect(); break;
+    case LifecycleState::kEnable: actEnable(); break;
+    case LifecycleState::kHold: actHold(); break;
+    case LifecycleState::kStep: actStep(); break;
+    case LifecycleState::kStop: actDamping(true); break;
+    case LifecycleState::kDamping: actDamping(false); break;
+  }
+  const std::int64_t t2 = hal::rt::MonotonicClock::nowNs();
+  if (busActive() && bus_->state() == hal::motor::MotorBusState::kActive) {
+    if (bus_->write(commands_out_) == hal::motor::MotorBusStatus::kBusError) lifecycle_.fault(tick_, "bus error");
+  }
+  const std::int64_t t3 = hal::rt::MonotonicClock::nowNs();
+  record_.read_ns = t1 - t0;
+  record_.control_ns = t2 - t1;
+  record_.write_ns = t3 - t2;
+  record_.total_ns = t3 - t0;
+  publishRecord();
+  ++tick_;
+}
+
+void PatRobot::readSensors(std::int64_t now_ns) {
+  sensors_.timestamp_ns = now_ns;
+  sensors_.fault_flags &= ~(io::kFaultImuStale | io::kFaultImuInvalid | io::kFaultMocapStale | io::kFaultMocapInvalid);
+  const hal::motor::MotorBusState bus_state = bus_->state();
+  if (busActive() && (bus_state == hal::motor::MotorBusState::kActive || bus_state == hal::motor::MotorBusState::kFault)) {
+    const hal::motor::MotorBusStatus status = bus_->read(sensors_);
+    if (status == hal::motor::MotorBusStatus::kBusError) {
+      lifecycle_.fault(tick_, "bus error");
+    } else if (lifecycle_.state() == LifecycleState::kHold || lifecycle_.state() == LifecycleState::kStep) {
+      const auto& d = bus_->diagnostics();
+      for (int j = 0; j < kJoints; ++j) {
+        const auto& m = config_.joints[static_cast<std::size_t>(j)];
+        if (d.consecutive_stale[static_cast<std::size_t>(j)] >= static_cast<std::uint32_t>(config_.max_stale_ticks)) {
+          std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "motor %u (%s) stopped answering",
+                        m.motor_id, m.joint_name);
+          lifecycle_.fault(tick_, reason_buffer_.data());
+          break;
+        }
+        if (d.error_code[static_cast<std::size_t>(j)] != 0) {
+          std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "motor %u (%s) reported error code %u",
+                        m.motor_id, m.joint_name, d.error_code[static_cast<std::size_t>(j)]);
+          lifecycle_.fault(tick_, reason_buffer_.data());
+          break;
+        }
+      }
+    }
+  }
+  // Lockstep: the simulator writes one IMU packet and one mocap datagram per control period it ran; wait for
+  // this period's so that the sample used is always the same one (the serial line delivers asynchronously).
+  const bool wait = config_.loop_mode == LoopMode::kLockstep && lockstep_ && busActive();
+  const std::int64_t wait_us = static_cast<std::int64_t>(config_.lockstep_timeout_ms) * 1000;
+  record_.imu_fresh = false;
+  if (wait) {
+    while (imu_.packets() < lockstep_->syncs() && imu_.waitReadable(wait_us)) {
+      if (imu_.poll(now_ns, sensors_.imu) == hal::imu::ImuPollStatus::kNewSample) record_.imu_fresh = true;
+    }
+  } else if (imu_.poll(now_ns, sensors_.imu) == hal::imu::ImuPollStatus::kNewSample) {
+    record_.imu_fresh = true;
+  }
+  record_.mocap_fresh = false;
+  if (wait) {
+    const auto received = [this] { return mocap_.receiver().accepted() + mocap_.receiver().rejected(); };
+    while (received() < lockstep_->syncs() && mocap_.waitReadable(wait_us)) {
+      if (mocap_.poll(now_ns, sensors_.mocap) == hal::mocap::MocapPollStatus::kNewSample) record_.mocap_fresh = true;
+    }
+  } else if (mocap_.poll(now_ns, sensors_.mocap) == hal::mocap::MocapPollStatus::kNewSample) {
+    record_.mocap_fresh = true;
+  }
+  const std::int64_t imu_stale_ns = static_cast<std::int64_t>(config_.imu_stale_ms) * 1'000'000;
+  const std::int64_t mocap_stale_ns = static_cast<std::int64_t>(config_.mocap_stale_ms) * 1'000'000;
+  if (imu_.sampleAgeNs(now_ns) > imu_stale_ns) sensors_.fault_flags |= io::kFaultImuStale;
+  if (config_.mocap_required && mocap_.sampleAgeNs(now_ns) > mocap_stale_ns) sensors_.fault_flags |= io::kFaultMocapStale;
+  sensors_.mocap.valid = mocap_.sampleAgeNs(now_ns) <= mocap_stale_ns && sensors_.mocap.valid;
+  // The held robot needs neither; stepping needs both.
+  if (lifecycle_.state() == LifecycleState::kStep) {
+    if ((sensors_.fault_flags & io::kFaultImuStale) != 0) {
+      std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "IMU stale: no valid sample for more than %d ms",
+                    config_.imu_stale_ms);
+      lifecycle_.fault(tick_, reason_buffer_.data());
+    } else if ((sensors_.fault_flags & io::kFaultMocapStale) != 0) {
+      std::snprintf(reason_buffer_.data(), reason_buffer_.size(),
+                    "motion capture stale: no valid packet for more than %d ms", config_.mocap_stale_ms);
+      lifecycle_.fault(tick_, reason_buffer_.data());
+    }
+  }
+}
+
+void PatRobot::takeOperatorCommand() {
+  OperatorMessage m;
+  if (!commands_->pop(m)) return;
+  const double held = secondsInState();
+  const bool ramp_done = lifecycle_.state() == LifecycleState::kHold && ramp_.done(held);
+  const char* refusal = lifecycle_.request(m.command, tick_, ramp_done);
+  if (refusal == nullptr && m.command == OperatorCommand::kZero) {
+    // OFF: the bus is closed; open it for the one frame (the motor is then busy for about 1.5 s).
+    refusal = "set-zero failed: CAN transport not available";
+    const bool opened = unix_ != nullptr ? unix_->connect(config_.can_target).ok
+                                         : socketcan_->open(config_.can_target).ok();
+    if (opened) {
+      bus_->configure();
+      if (bus_->setZero(m.joint) == hal::motor::MotorBusStatus::kOk) refusal = nullptr;
+      if (unix_ != nullptr) unix_->close(); else socketcan_->close();
+    }
+  }
+  if (refusal == nullptr && m.command == OperatorCommand::kOff) goOff("operator: off");
+  record_.command = m.command;
+  record_.command_sequence = m.sequence;
+  if (refusal == nullptr) {
+    copyText(record_.command_result, "accepted");
+  } else {
+    std::snprintf(record_.command_result.data(), record_.command_result.size(), "refused: %s", refusal);
+  }
+}
+
+void PatRobot::actConnect() {
+  bool opened = false;
+  if (unix_ != nullptr) {
+    const hal::unixcan::UnixCanResult r = unix_->connect(config_.can_target);
+    opened = r.ok;
+    if (!opened) copyText(reason_buffer_, r.message.c_str());
+  } else {
+    const hal::socketcan::OpenResult r = socketcan_->open(config_.can_target);
+    opened = r.ok();
+    if (!opened) copyText(reason_buffer_, r.message.c_str());
+  }
+  if (!opened) {
+    lifecycle_.failStartup(tick_, reason_buffer_.data());
+    return;
+  }
+  bus_open_ = true;
+  std::array<bool, kJoints> answered{};
+  bus_->configure();
+  const hal::motor::MotorBusStatus status =
+      bus_->probe(std::chrono::microseconds(static_cast<std::int64_t>(config_.connect_timeout_ms) * 1000), answered);
+  if (status == hal::motor::MotorBusStatus::kOk) {
+    lifecycle_.advance(LifecycleState::kEnable, tick_, "all motors answered");
+    return;
+  }
+  // Name every missing motor: the operator walks to the robot with this list.
+  int n = std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "%s",
+                        status == hal::motor::MotorBusStatus::kBusError ? "bus error during connect; missing:"
+                                                                         : "motors did not answer:");
+  for (int j = 0; j < kJoints && n > 0 && n < static_cast<int>(reason_buffer_.size()); ++j) {
+    if (answered[static_cast<std::size_t>(j)]) continue;
+    const auto& m = config_.joints[static_cast<std::size_t>(j)];
+    n += std::snprintf(reason_buffer_.data() + n, reason_buffer_.size() - static_cast<std::size_t>(n), " %u (%s)",
+                       m.motor_id, m.joint_name);
+  }
+  lifecycle_.failStartup(tick_, reason_buffer_.data());
+  goOff(nullptr);
+}
+
+void PatRobot::actEnable() {
+  for (auto& j : commands_out_.joints) j = io::JointCommand{};  // zero torque until HOLD commands the ramp
+  if (bus_->activate() != hal::motor::MotorBusStatus::kOk) {
+    lifecycle_.fault(tick_, "bus error");
+    return;
+  }
+  lifecycle_.advance(LifecycleState::kHold, tick_, "motors enabled, holding");
+}
+
+void PatRobot::actHold() {
+  const double t = secondsInState();
+  if (tick_ == lifecycle_.enteredAtTick()) {
+    std::array<double, kJoints> from{};
+    for (int j = 0; j < kJoints; ++j) from[static_cast<std::size_t>(j)] = sensors_.joint_position[j];
+    ramp_.start(from, config_.hold_posture, config_.hold_duration);
+  }
+  std::array<double, kJoints> q_des{}, qd_des{};
+  ramp_.sample(t, q_des, qd_des);
+  for (int j = 0; j < kJoints; ++j) {
+    io::JointCommand& c = commands_out_.joints[static_cast<std::size_t>(j)];
+    c.q_des = q_des[static_cast<std::size_t>(j)];
+    c.qd_des = qd_des[static_cast<std::size_t>(j)];
+    c.kp = config_.hold_kp;
+    c.kd = config_.hold_kd;
+    c.tau_ff = 0.0;
+    c.enable = true;
+  }
+}
+
+void PatRobot::actStep() {
+  if (tick_ == lifecycle_.enteredAtTick()) {
+    // A fresh start of the controller: it initialises itself from this tick's sensors (controller time 0).
+    controller_->setConfig(controller_config_);
+    controller_->resetSafety();
+    step_start_tick_ = tick_;
+    step_commanded_ = false;
+  }
+  const std::int64_t k = tick_ - step_start_tick_;
+  const std::int64_t period_ns = static_cast<std::int64_t>(config_.period_us) * 1000;
+  sensors_.timestamp_ns = k * period_ns;
+  if (!step_commanded_ && static_cast<double>(k) * 1e-6 * config_.period_us >= config_.step_start_delay) {
+    controller_->command({gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+    step_commanded_ = true;
+  }
+  exchangeMpc();
+  if (lifecycle_.state() != LifecycleState::kStep) return;  // the MPC thread failed
+  controller_->update(sensors_, commands_out_);
+  if (const auto* request = controller_->newMpcRequest()) static_cast<void>(mpc_.post(*request));
+  const auto& st = controller_->status();
+  if (st.safety != safety::SafetyState::kRunning) {
+    std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "controller safety stop: %s", safety::toString(st.fault));
+    lifecycle_.fault(tick_, reason_buffer_.data());
+  }
+}
+
+void PatRobot::exchangeMpc() {
+  control::MpcResult result;
+  while (mpc_.take(result)) controller_->offerMpcResult(result);
+  if (config_.loop_mode != LoopMode::kLockstep) return;
+  // Lockstep: the result is due this tick; wait for it (the simulator waits for us), so the run is the
+  // in-process run whatever the MPC thread's speed.
+  const std::int64_t deadline = hal::rt::MonotonicClock::nowNs() + static_cast<std::int64_t>(config_.lockstep_timeout_ms) * 1'000'000;
+  while (controller_->mpcResultAwaited()) {
+    if (mpc_.take(result)) {
+      controller_->offerMpcResult(result);
+      continue;
+    }
+    if (hal::rt::MonotonicClock::nowNs() > deadline) {
+      lifecycle_.fault(tick_, "MPC thread did not answer in time");
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(20));
+  }
+}
+
+void PatRobot::setDampingCommands() {
+  for (int j = 0; j < kJoints; ++j) {
+    io::JointCommand& c = commands_out_.joints[static_cast<std::size_t>(j)];
+    c.q_des = sensors_.joint_position[j];
+    c.qd_des = 0.0;
+    c.kp = 0.0;
+    c.kd = config_.damping_kd;
+    c.tau_ff = 0.0;
+    c.enable = true;
+  }
+}
+
+void PatRobot::actDamping(bool is_stop) {
+  if (bus_->state() == hal::motor::MotorBusState::kFault) {
+    // The bus is gone: nothing can be commanded. Best effort to switch the motors off, then OFF.
+    bus_->recover();
+    goOff(is_stop ? "stopped (bus error)" : nullptr);
+    return;
+  }
+  setDampingCommands();
+  if (secondsInState() < config_.damping_duration) return;
+  // Zero torque, then exit motor mode, per motor.
+  bus_->deactivate();
+  for (auto& j : commands_out_.joints) j = io::JointCommand{};
+  goOff(is_stop ? "stopped: motors off" : nullptr);
+}
+
+void PatRobot::goOff(const char* reason) {
+  if (bus_open_) {
+    if (lockstep_) lockstep_->flush();  // the last frames (exit motor mode) must reach the simulator too
+    if (unix_ != nullptr) unix_->close(); else socketcan_->close();
+    bus_open_ = false;
+  }
+  if (lifecycle_.state() != LifecycleState::kOff) {
+    lifecycle_.advance(LifecycleState::kOff, tick_, reason != nullptr ? reason : lifecycle_.reason());
+  }
+}
+
+void PatRobot::publishRecord() {
+  TickLogRecord& r = record_;
+  r.tick = static_cast<std::uint64_t>(tick_);
+  r.time_ns = now_ns_;
+  r.state = lifecycle_.state();
+  r.fault_latched = lifecycle_.faultLatched();
+  copyText(r.reason, lifecycle_.reason());
+  r.control_thread_allocations = hal::alloc::threadHeapAllocations() - allocations_at_start_;
+  copyVector<kJoints>(r.q, sensors_.joint_position);
+  copyVector<kJoints>(r.qd, sensors_.joint_velocity);
+  copyVector<kJoints>(r.tau, sensors_.joint_torque);
+  for (int j = 0; j < kJoints; ++j) {
+    const auto i = static_cast<std::size_t>(j);
+    r.joint_fault[i] = sensors_.joint_fault[j];
+    const io::JointCommand& c = commands_out_.joints[i];
+    r.q_des[i] = c.q_des;
+    r.qd_des[i] = c.qd_des;
+    r.kp[i] = c.kp;
+    r.kd[i] = c.kd;
+    r.tau_ff[i] = c.tau_ff;
+  }
+  r.fault_flags = sensors_.fault_flags;
+  const Eigen::Quaterniond& q = sensors_.imu.orientation;
+  r.imu_quaternion = {q.w(), q.x(), q.y(), q.z()};
+  copyVector<3>(r.imu_gyro, sensors_.imu.angular_velocity);
+  copyVector<3>(r.imu_accel, sensors_.imu.linear_acceleration);
+  copyVector<3>(r.mocap_position, sensors_.mocap.position);
+  copyVector<3>(r.mocap_velocity, sensors_.mocap.velocity);
+  if (lifecycle_.state() == LifecycleState::kStep || lifecycle_.state() == LifecycleState::kDamping) {
+    const auto& st = controller_->status();
+    r.gait_phase = static_cast<std::uint8_t>(st.phase);
+    r.safety_state = static_cast<std::uint8_t>(st.safety);
+    r.safety_reason = static_cast<std::uint8_t>(st.fault);
+    copyVector<3>(r.estimated_base_position, controller_->stateEstimate().base_position);
+    copyVector<3>(r.estimated_base_velocity, controller_->stateEstimate().base_velocity);
+    r.min_collision_distance = st.min_collision_distance;
+    r.mpc_sequence = st.mpc_sequence;
+    r.mpc_late_results = st.mpc_late_results;
+  }
+  const auto& d = bus_->diagnostics();
+  r.frames_sent = d.frames_sent;
+  r.replies_received = d.replies_received;
+  r.frames_received = d.replies_received + d.unknown_id_frames + d.malformed_frames;
+  r.stale_joint_reads = d.stale_joint_reads;
+  r.clamped_commands = d.clamped_commands;
+  r.transport_errors = d.transport_errors;
+  r.unknown_id_frames = d.unknown_id_frames;
+  r.malformed_frames = d.malformed_frames;
+  for (int j = 0; j < kJoints; ++j) r.consecutive_stale[static_cast<std::size_t>(j)] = d.consecutive_stale[static_cast<std::size_t>(j)];
+  r.imu_packets = imu_.packets();
+  r.imu_rejected = imu_.rejectedPackets();
+  r.mocap_accepted = mocap_.receiver().accepted();
+  r.mocap_rejected = mocap_.receiver().rejected();
+  r.mocap_lost = mocap_.receiver().lostPackets();
+  records_->push(r);
+}
+
+}  // namespace rmpwbc::app

@@ -1,0 +1,105 @@
+// pat-firmware's program: the thin I/O module around the controller. It owns the CAN transport and the motor
+// driver, the IMU and motion-capture ports, the locomotion controller (the same code the simulator runs), the
+// MPC thread, the non-real-time service (log, operator socket) and the lifecycle, and runs the 500 Hz loop:
+//
+//   wait (absolute clock_nanosleep; lockstep: as soon as the simulator answered)
+//   read   motors (MotorBus), IMU (MIP over serial), mocap (UDP); staleness -> fault flags
+//   act    operator command, lifecycle (robot_lifecycle.hpp): HOLD ramp, STEP controller, damping
+//   write  motors
+//   hand-offs: MPC request to its thread, the tick's record to the service
+//
+// After start-up the loop allocates nothing (it counts its own heap allocations and reports them) and its only
+// system calls are the bus's, the ports' non-blocking reads and the timer's sleep.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "firmware/app/hold_ramp.hpp"
+#include "firmware/app/mpc_worker.hpp"
+#include "firmware/app/nonrealtime_service.hpp"
+#include "firmware/app/robot_config.hpp"
+#include "firmware/app/robot_lifecycle.hpp"
+#include "firmware/control/biped_locomotion_controller.hpp"
+#include "hal/can/lockstep_transport.hpp"
+#include "hal/imu/serial_imu_port.hpp"
+#include "hal/mocap/udp_mocap_port.hpp"
+#include "hal/socketcan/socketcan_transport.hpp"
+#include "hal/unixcan/unix_can_transport.hpp"
+#include "hal/motor/motor_bus.hpp"
+#include "rmpwbc/robots/pat_model.hpp"
+
+namespace rmpwbc::app {
+
+class PatRobot {
+ public:
+  using Robot = robots::Pat;
+  using Controller = control::BipedLocomotionController<Robot>;
+  static constexpr int kJoints = Robot::kNumJoints;
+  static constexpr int kMpcHorizon = 20;
+
+  // Start-up: reads the controller configuration the robot configuration names and builds everything. Throws
+  // (config::ConfigError, std::runtime_error) with a message naming the file and the problem.
+  explicit PatRobot(RobotConfig config);
+  ~PatRobot();
+
+  // Start-up: opens the IMU, the mocap port, the operator socket and the log; starts the service and the MPC
+  // thread; applies the real-time settings to the calling thread (the control thread). Returns an error
+  // sentence (refuse to start), or empty. `report` receives the real-time set-up lines.
+  std::string startUp(std::string& report);
+
+  // The control loop on the calling thread until `stop_signal` becomes non-zero and the robot is safely off.
+  // Returns the exit code (0 after a clean shutdown).
+  int run(const std::atomic<int>& stop_signal);
+
+  [[nodiscard]] std::string statusText() { return service_.statusText(); }
+
+ private:
+  void tick(std::int64_t now_ns, bool shutdown);
+  void readSensors(std::int64_t now_ns);
+  void takeOperatorCommand();
+  void actConnect();
+  void actEnable();
+  void actHold();
+  void actStep();
+  void actDamping(bool is_stop);
+  void setDampingCommands();
+  void goOff(const char* reason);
+  void exchangeMpc();
+  void publishRecord();
+  [[nodiscard]] bool busActive() const;
+  [[nodiscard]] double secondsInState() const;
+
+  RobotConfig config_;
+  control::LocomotionConfig controller_config_;
+  std::unique_ptr<Controller> controller_;
+  MpcWorker<kMpcHorizon> mpc_;
+  std::unique_ptr<hal::can::CanTransport> transport_;
+  hal::unixcan::UnixCanTransport* unix_ = nullptr;          // the one of these two that transport_ is
+  hal::socketcan::SocketCanTransport* socketcan_ = nullptr;
+  std::unique_ptr<hal::can::LockstepTransport> lockstep_;
+  std::unique_ptr<hal::motor::MotorBus<kJoints>> bus_;
+  hal::imu::SerialImuPort imu_;
+  hal::mocap::UdpMocapPort mocap_;
+  std::unique_ptr<RecordRing> records_;
+  std::unique_ptr<CommandRing> commands_;
+  NonRealtimeService service_;
+  RobotLifecycle lifecycle_;
+  HoldRamp<kJoints> ramp_;
+
+  io::SensorFrame<kJoints> sensors_{};
+  io::CommandFrame<kJoints> commands_out_{};
+  TickLogRecord record_{};
+  std::int64_t tick_ = 0;
+  std::int64_t now_ns_ = 0;
+  std::int64_t step_start_tick_ = 0;
+  bool step_commanded_ = false;
+  bool bus_open_ = false;
+  bool shutting_down_ = false;
+  std::uint64_t allocations_at_start_ = 0;
+  std::array<char, RobotLifecycle::kReasonSize> reason_buffer_{};
+};
+
+}  // namespace rmpwbc::app

@@ -1,0 +1,88 @@
+// The robot configuration of pat-firmware: everything about the robot computer and its wiring (as opposed to
+// the controller's tuning in pat.cfg, which the robot configuration names). Read once at start-up, strictly: every
+// key must be present, no key may be unknown or repeated, and every value must lie in its range; the first
+// problem refuses start with `file:line: key: problem` (or `file: missing key ...`).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "hal/motor/joint_mapping.hpp"
+
+namespace rmpwbc::app {
+
+inline constexpr int kRobotJoints = hal::motor::kPatJointCount;
+
+enum class CanKind : std::uint8_t { kSocketCan, kUnix };
+enum class LoopMode : std::uint8_t {
+  kRealtime,  // absolute clock_nanosleep every period (the robot)
+  kLockstep,  // a tick as soon as the previous one's replies and sensor samples are in (a lockstep simulator)
+};
+
+struct RobotConfig {
+  std::string origin;                      // the file it was read from
+
+  // [can]
+  CanKind can_kind = CanKind::kSocketCan;
+  std::string can_target;                  // interface name (socketcan) or socket path (unix)
+  int reply_timeout_us = 200;              // per missing reply in a tick
+  int connect_timeout_ms = 200;            // CONNECT: how long each motor may take to answer
+  int max_stale_ticks = 5;                 // consecutive ticks without a reply before DAMPING
+
+  // [motors]: one id, direction and zero offset per joint, in the controller's joint order
+  std::array<hal::motor::JointMotorMap, kRobotJoints> joints = hal::motor::patJointMapping();
+
+  // [imu]
+  std::string imu_device;                  // serial device (or the simulator's pseudo-terminal)
+  int imu_baud = 921600;
+  int imu_stale_ms = 10;
+
+  // [mocap]
+  std::string mocap_address = "127.0.0.1";
+  int mocap_port = 0;
+  int mocap_body_id = 0;
+  int mocap_stale_ms = 50;
+  bool mocap_required = true;              // STEP needs it (the TVR planner's velocity)
+
+  // [realtime]
+  int control_priority = 80;               // SCHED_FIFO
+  int control_cpu = -1;                    // -1: not pinned
+  int mpc_priority = 60;                   // the MPC thread: below the control thread
+  int mpc_cpu = -1;
+  bool realtime_required = false;          // refuse to start without SCHED_FIFO and locked memory
+
+  // [loop]
+  LoopMode loop_mode = LoopMode::kRealtime;
+  int period_us = 2000;                    // 500 Hz
+  int lockstep_timeout_ms = 2000;          // lockstep: how long a tick may wait for the simulator
+
+  // [hold]: ramp to the stepping posture while the robot is held
+  double hold_duration = 2.0;              // s
+  double hold_kp = 20.0;                   // N m/rad, joint side
+  double hold_kd = 0.5;                    // N m s/rad
+  std::array<double, kRobotJoints> hold_posture{};  // rad, joint order
+
+  // [step]
+  double step_start_delay = 0.1;           // s after STEP starts until the step-in-place command
+
+  // [stop]: operator stop and shutdown: joint damping, then exit motor mode
+  double damping_kd = 1.0;                 // N m s/rad
+  double damping_duration = 1.0;           // s
+
+  // [log]
+  std::string log_path;                    // one CSV line per tick; "none" for no log
+  int log_every_ticks = 1;
+
+  // [operator]
+  std::string operator_socket;             // UNIX datagram socket pat-ctl talks to
+
+  // [controller]
+  std::string controller_config;           // pat.cfg; a relative path is relative to this file's folder
+};
+
+// Reads and validates the file; throws config::ConfigError naming the file, line, key and allowed range.
+RobotConfig loadRobotConfig(const std::string& path);
+RobotConfig parseRobotConfig(const std::string& text, const std::string& origin);
+
+}  // namespace rmpwbc::app

@@ -1,0 +1,139 @@
+// The robot program's lifecycle, as an explicit state machine whose state and last transition reason are always
+// visible (pat-ctl status):
+//
+//   OFF --hold--> CONNECT --all motors answered--> ENABLE --motor mode, zero torque--> HOLD --step--> STEP
+//   HOLD/STEP --stop--> STOP (joint damping, then exit motor mode) --> OFF
+//   any state with the motors enabled, on a fault or `damp` --> DAMPING (joint damping, zero feed-forward) --> OFF
+//   CONNECT/ENABLE failures --> OFF
+//
+// The reason of the transition into DAMPING (or into OFF from CONNECT) is latched: it stays visible in OFF until
+// the next `hold`. This class only decides; the program (pat_robot.cpp) does what each state means on the bus.
+// No allocation: the reason is a fixed buffer.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+
+namespace rmpwbc::app {
+
+enum class LifecycleState : std::uint8_t { kOff = 0, kConnect, kEnable, kHold, kStep, kStop, kDamping };
+
+inline const char* toString(LifecycleState s) {
+  switch (s) {
+    case LifecycleState::kOff: return "OFF";
+    case LifecycleState::kConnect: return "CONNECT";
+    case LifecycleState::kEnable: return "ENABLE";
+    case LifecycleState::kHold: return "HOLD";
+    case LifecycleState::kStep: return "STEP";
+    case LifecycleState::kStop: return "STOP";
+    case LifecycleState::kDamping: return "DAMPING";
+  }
+  return "UNKNOWN";
+}
+
+enum class OperatorCommand : std::uint8_t { kNone = 0, kHold, kStep, kStop, kDamp, kOff, kZero };
+
+inline const char* toString(OperatorCommand c) {
+  switch (c) {
+    case OperatorCommand::kNone: return "none";
+    case OperatorCommand::kHold: return "hold";
+    case OperatorCommand::kStep: return "step";
+    case OperatorCommand::kStop: return "stop";
+    case OperatorCommand::kDamp: return "damp";
+    case OperatorCommand::kOff: return "off";
+    case OperatorCommand::kZero: return "zero";
+  }
+  return "unknown";
+}
+
+// Whether the motors are (or may be) in motor mode in a state: the states a fault must bring down by damping.
+constexpr bool motorsEnabled(LifecycleState s) {
+  return s == LifecycleState::kEnable || s == LifecycleState::kHold || s == LifecycleState::kStep ||
+         s == LifecycleState::kStop || s == LifecycleState::kDamping;
+}
+
+class RobotLifecycle {
+ public:
+  static constexpr std::size_t kReasonSize = 96;
+
+  [[nodiscard]] LifecycleState state() const { return state_; }
+  [[nodiscard]] const char* reason() const { return reason_.data(); }
+  [[nodiscard]] bool faultLatched() const { return fault_latched_; }
+  [[nodiscard]] std::int64_t enteredAtTick() const { return entered_tick_; }
+  [[nodiscard]] std::uint32_t transitions() const { return transitions_; }
+
+  // An operator command; returns nullptr when taken, or why it was refused (a static sentence).
+  const char* request(OperatorCommand command, std::int64_t tick, bool hold_ramp_done) {
+    switch (command) {
+      case OperatorCommand::kHold:
+        if (state_ != LifecycleState::kOff) return "hold is only accepted in OFF";
+        fault_latched_ = false;
+        enter(LifecycleState::kConnect, tick, "operator: hold");
+        return nullptr;
+      case OperatorCommand::kStep:
+        if (state_ != LifecycleState::kHold) return "step is only accepted in HOLD";
+        if (!hold_ramp_done) return "the hold ramp has not reached the stepping posture yet";
+        enter(LifecycleState::kStep, tick, "operator: step");
+        return nullptr;
+      case OperatorCommand::kStop:
+        if (state_ != LifecycleState::kHold && state_ != LifecycleState::kStep) return "stop is only accepted in HOLD or STEP";
+        enter(LifecycleState::kStop, tick, "operator: stop");
+        return nullptr;
+      case OperatorCommand::kDamp:
+        if (!motorsEnabled(state_) || state_ == LifecycleState::kDamping) return "the motors are not enabled";
+        fault(tick, "operator: damp");
+        return nullptr;
+      case OperatorCommand::kOff:
+        if (state_ == LifecycleState::kOff) return "already OFF";
+        enter(LifecycleState::kOff, tick, "operator: off");
+        return nullptr;
+      case OperatorCommand::kZero:
+        return state_ == LifecycleState::kOff ? nullptr : "set-zero is refused outside OFF";
+      case OperatorCommand::kNone: return "no command";
+    }
+    return "unknown command";
+  }
+
+  // A fault: DAMPING while the motors are enabled (OFF otherwise), with the reason latched. A later fault while
+  // damping keeps the first reason (it is the cause; the rest are consequences).
+  void fault(std::int64_t tick, const char* reason) {
+    if (state_ == LifecycleState::kDamping) return;
+    fault_latched_ = true;
+    enter(motorsEnabled(state_) ? LifecycleState::kDamping : LifecycleState::kOff, tick, reason);
+  }
+
+  // The program's own progress: CONNECT -> ENABLE -> HOLD, STOP/DAMPING -> OFF. Keeps a latched reason.
+  void advance(LifecycleState next, std::int64_t tick, const char* reason) {
+    if (fault_latched_ && (next == LifecycleState::kOff || next == LifecycleState::kDamping)) {
+      state_ = next;
+      entered_tick_ = tick;
+      ++transitions_;
+      return;
+    }
+    enter(next, tick, reason);
+  }
+
+  // CONNECT/ENABLE failed: OFF with the reason latched.
+  void failStartup(std::int64_t tick, const char* reason) {
+    fault_latched_ = true;
+    enter(LifecycleState::kOff, tick, reason);
+  }
+
+ private:
+  void enter(LifecycleState next, std::int64_t tick, const char* reason) {
+    state_ = next;
+    entered_tick_ = tick;
+    ++transitions_;
+    std::snprintf(reason_.data(), reason_.size(), "%s", reason);
+  }
+
+  LifecycleState state_ = LifecycleState::kOff;
+  std::array<char, kReasonSize> reason_{"start-up"};
+  bool fault_latched_ = false;
+  std::int64_t entered_tick_ = 0;
+  std::uint32_t transitions_ = 0;
+};
+
+}  // namespace rmpwbc::app

@@ -1,0 +1,73 @@
+// What the control thread hands to the non-real-time side every tick (through a lock-free ring): enough for the
+// log line, the operator's status and the timing statistics, as one plain value. Nothing here is computed for
+// the log's sake on the tick beyond copying.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "firmware/app/robot_lifecycle.hpp"
+
+namespace rmpwbc::app {
+
+inline constexpr int kLogJoints = 6;
+
+struct TickLogRecord {
+  std::uint64_t tick = 0;
+  std::int64_t time_ns = 0;                 // the tick's scheduled time (robot clock; virtual in lockstep)
+  LifecycleState state = LifecycleState::kOff;
+  bool fault_latched = false;
+  std::array<char, RobotLifecycle::kReasonSize> reason{};
+
+  // Timing of this tick (ns); wake latency is 0 in lockstep.
+  std::int64_t wake_latency_ns = 0;
+  std::int64_t read_ns = 0;
+  std::int64_t control_ns = 0;
+  std::int64_t write_ns = 0;
+  std::int64_t total_ns = 0;
+  bool overrun = false;
+  std::uint32_t missed_deadlines = 0;
+  std::uint64_t control_thread_allocations = 0;  // since the loop started (must stay 0)
+
+  // Sensors.
+  std::array<double, kLogJoints> q{}, qd{}, tau{};
+  std::array<std::uint32_t, kLogJoints> joint_fault{};
+  std::uint32_t fault_flags = 0;
+  std::array<double, 4> imu_quaternion{};      // w, x, y, z
+  std::array<double, 3> imu_gyro{}, imu_accel{};
+  bool imu_fresh = false;
+  std::array<double, 3> mocap_position{}, mocap_velocity{};
+  bool mocap_fresh = false;
+
+  // Commands sent.
+  std::array<double, kLogJoints> q_des{}, qd_des{}, kp{}, kd{}, tau_ff{};
+
+  // Controller (STEP only; zero otherwise).
+  std::uint8_t gait_phase = 0;
+  std::uint8_t safety_state = 0;
+  std::uint8_t safety_reason = 0;
+  std::array<double, 3> estimated_base_position{}, estimated_base_velocity{};
+  double min_collision_distance = 0.0;
+  std::uint64_t mpc_sequence = 0;
+  std::uint64_t mpc_late_results = 0;
+
+  // Bus and sensor diagnostics (cumulative).
+  std::uint64_t frames_sent = 0;
+  std::uint64_t frames_received = 0;
+  std::uint64_t replies_received = 0;
+  std::uint64_t stale_joint_reads = 0;
+  std::uint64_t clamped_commands = 0;
+  std::uint64_t transport_errors = 0;
+  std::uint64_t unknown_id_frames = 0;
+  std::uint64_t malformed_frames = 0;
+  std::array<std::uint32_t, kLogJoints> consecutive_stale{};
+  std::uint64_t imu_packets = 0, imu_rejected = 0;
+  std::uint64_t mocap_accepted = 0, mocap_rejected = 0, mocap_lost = 0;
+
+  // The operator command handled this tick (kNone if none) and its outcome.
+  std::uint32_t command_sequence = 0;
+  OperatorCommand command = OperatorCommand::kNone;
+  std::array<char, 64> command_result{};   // "accepted" or why it was refused
+};
+
+}  // namespace rmpwbc::app

@@ -1,0 +1,279 @@
+#include "sim_host/hil/pat_hil_server.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+#include "firmware/app/operator_channel.hpp"
+#include "hal/imu/mip_imu_parser.hpp"
+#include "hal/mocap/mocap_packet.hpp"
+#include "hal/unixcan/unix_can_transport.hpp"
+#include "sim_host/app/pat_stepping_setup.hpp"
+#include "sim_host/hil/external_motor_actuation.hpp"
+#include "sim_host/simulation/run_recorder.hpp"
+
+namespace rmpwbc::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The pseudo-terminal the IMU's bytes go through: the master is ours, the slave is linked at a fixed path for the
+// robot configuration. We keep the slave open too (raw mode from the start, so nothing is echoed or cooked even
+// before the program configures it, and the line never hangs up between program runs).
+class ImuPseudoTerminal {
+ public:
+  explicit ImuPseudoTerminal(const std::string& link) : link_(link) {
+    master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
+    if (master_ < 0 || ::grantpt(master_) != 0 || ::unlockpt(master_) != 0) {
+      throw std::runtime_error("cannot create a pseudo-terminal for the IMU");
+    }
+    const char* name = ::ptsname(master_);
+    if (name == nullptr) throw std::runtime_error("ptsname() failed");
+    slave_name_ = name;
+    slave_ = ::open(name, O_RDWR | O_NOCTTY);
+    termios tio{};
+    if (slave_ < 0 || ::tcgetattr(slave_, &tio) != 0) throw std::runtime_error("cannot open the IMU pty slave");
+    ::cfmakeraw(&tio);
+    ::tcsetattr(slave_, TCSANOW, &tio);
+    ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL, 0) | O_NONBLOCK);
+    std::filesystem::remove(link_);
+    std::filesystem::create_symlink(slave_name_, link_);
+  }
+  ~ImuPseudoTerminal() {
+    std::error_code ignored;
+    std::filesystem::remove(link_, ignored);
+    if (slave_ >= 0) ::close(slave_);
+    if (master_ >= 0) ::close(master_);
+  }
+  bool write(const std::uint8_t* bytes, std::size_t n) {
+    return ::write(master_, bytes, n) == static_cast<ssize_t>(n);
+  }
+
+ private:
+  std::string link_;
+  std::string slave_name_;
+  int master_ = -1;
+  int slave_ = -1;
+};
+
+class MocapSender {
+ public:
+  explicit MocapSender(int port) {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    if (fd_ < 0) throw std::runtime_error("cannot create the mocap UDP socket");
+    to_.sin_family = AF_INET;
+    to_.sin_port = htons(static_cast<std::uint16_t>(port));
+    to_.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  }
+  ~MocapSender() { ::close(fd_); }
+  void send(const io::MocapSample& sample, std::int64_t time_ns) {
+    hal::mocap::MocapPacket p;
+    p.sequence = ++sequence_;
+    p.sender_time_ns = time_ns;
+    for (int i = 0; i < 3; ++i) {
+      p.position[static_cast<std::size_t>(i)] = sample.position[i];
+      p.velocity[static_cast<std::size_t>(i)] = sample.velocity[i];
+    }
+    std::uint8_t bytes[hal::mocap::kMocapPacketSize];
+    hal::mocap::encodeMocapPacket(p, bytes);
+    ::sendto(fd_, bytes, sizeof bytes, 0, reinterpret_cast<const sockaddr*>(&to_), sizeof to_);
+  }
+
+ private:
+  int fd_ = -1;
+  sockaddr_in to_{};
+  std::uint32_t sequence_ = 0;
+};
+
+// The operator's command, as pat-ctl would send it: retried until the program's socket answers "queued".
+bool operatorCommand(const std::string& socket, const std::string& command, double timeout_s, std::string& reply) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < deadline) {
+    if (app::operatorRequest(socket, command, 500, reply) && reply.rfind("queued", 0) == 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+// Legs hanging below the held body; HOLD ramps them to the stepping posture.
+Pat::ConfigVector heldConfiguration() {
+  Pat::ConfigVector q;
+  q << 0, 0, 0.75, 0, 0, 0, 1, 0.0, -0.2, 0.5, 0.0, -0.2, 0.5;
+  return q;
+}
+
+std::vector<std::string> hilColumns() {
+  std::vector<std::string> c = {"t"};
+  for (const char* n : {"px", "py", "pz", "qx", "qy", "qz", "qw"}) c.push_back(std::string("q_") + n);
+  for (const char* j : {"l_abad", "l_hip", "l_knee", "r_abad", "r_hip", "r_knee"}) c.push_back(std::string("q_") + j);
+  c.push_back("in_collision");
+  return c;
+}
+
+}  // namespace
+
+HilResult runHilServer(const HilOptions& o) {
+  HilResult result;
+  for (const std::string& path : {o.can_socket, o.imu_link, o.operator_socket}) {
+    const auto parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+  }
+  if (!o.out.empty()) std::filesystem::create_directories(o.out);
+
+  hal::unixcan::UnixCanTransport can;
+  if (const auto r = can.listen(o.can_socket); !r.ok) throw std::runtime_error(r.message);
+  ImuPseudoTerminal imu(o.imu_link);
+  MocapSender mocap(o.mocap_port);
+
+  auto actuation_owner = std::make_unique<ExternalMotorActuation<6>>(can, hal::motor::patJointMapping());
+  ExternalMotorActuation<6>& actuation = *actuation_owner;
+  SimulationSettings settings;
+  settings.seed = o.seed;
+  auto sim = std::make_unique<PatSimulation>(Pat::kDescription, settings, std::move(actuation_owner));
+  sim->reset(heldConfiguration(), Pat::TangentVector::Zero());
+  sim->holdBase(true);
+
+  std::string reply;
+  if (!operatorCommand(o.operator_socket, "hold", o.connect_timeout, reply)) {
+    result.error = "pat-firmware did not take `hold` on " + o.operator_socket + " (" + reply + ")";
+    return result;
+  }
+  if (const auto r = can.accept(std::chrono::milliseconds(static_cast<int>(o.connect_timeout * 1000))); !r.ok) {
+    result.error = r.message;
+    return result;
+  }
+
+  const double dt = sim->settings().control_period;
+  const auto hold_ticks = static_cast<std::int64_t>(std::llround(o.hold_time / dt));
+  const auto run_ticks = static_cast<std::int64_t>(std::llround(o.duration / dt));
+  RunRecorder table(hilColumns(), static_cast<std::size_t>(run_ticks));
+  std::vector<double> row(table.columnCount());
+  std::vector<bool> fault_done(o.faults.size(), false);
+  bool released = false;
+  bool imu_on = true;
+  bool mocap_on = true;
+  bool stop_sent = false;
+  std::int64_t since_release = 0;
+  const auto idle = std::chrono::microseconds(static_cast<std::int64_t>(o.connect_timeout * 1e6));
+  auto next_wake = Clock::now();
+
+  for (;;) {
+    CollectResult c;
+    if (o.lockstep) {
+      c = actuation.collect(idle, true);
+    } else {
+      next_wake += std::chrono::microseconds(2000);
+      std::this_thread::sleep_until(next_wake);
+      c = actuation.collect(std::chrono::microseconds(0), false);
+    }
+    if (c == CollectResult::kClosed) break;
+    if (o.lockstep && c == CollectResult::kIdle) {
+      result.error = "pat-firmware stopped sending (no SYNC within " + std::to_string(o.connect_timeout) + " s)";
+      break;
+    }
+    ++result.ticks;
+    if (!released && static_cast<std::int64_t>(result.ticks) > hold_ticks) {
+      // The operator sets the robot down and commands `step`: from here the run is an in-process run's.
+      if (!operatorCommand(o.operator_socket, "step", 2.0, reply)) {
+        result.error = "pat-firmware did not take `step` (" + reply + ")";
+        break;
+      }
+      sim->reset(standingConfiguration({}), Pat::TangentVector::Zero());
+      if (o.push_force != 0.0 && o.push_duration > 0.0) {
+        const double a = o.push_direction_deg * std::numbers::pi / 180.0;
+        sim->addBasePush(BasePush{o.push_force * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), o.push_start,
+                                  o.push_duration});
+      }
+      released = true;
+    } else {
+      sim->advance();
+      if (released) ++since_release;
+    }
+    if (released) {
+      const double t = sim->time();
+      for (std::size_t i = 0; i < o.faults.size(); ++i) {
+        if (fault_done[i] || t < o.faults[i].time) continue;
+        fault_done[i] = true;
+        switch (o.faults[i].kind) {
+          case HilFaultKind::kSilenceMotor:
+            for (int j = 0; j < 6; ++j) {
+              if (actuation.motors().motor(j).mapping().motor_id == o.faults[i].motor_id) {
+                actuation.motors().motor(j).setResponding(false);
+              }
+            }
+            break;
+          case HilFaultKind::kStopImu: imu_on = false; break;
+          case HilFaultKind::kStopMocap: mocap_on = false; break;
+        }
+      }
+      if (since_release <= run_ticks) {
+        std::size_t k = 0;
+        row[k++] = t;
+        for (int i = 0; i < 13; ++i) row[k++] = sim->q()[i];
+        row[k++] = sim->selfCollisions().inCollision() ? 1.0 : 0.0;
+        table.addRow(row.data());
+      }
+    }
+    // Sensors first, replies last: when the program has its replies, this period's samples are on their way.
+    const std::int64_t t_ns = static_cast<std::int64_t>(result.ticks) * 2'000'000;
+    if (imu_on) {
+      std::array<std::uint8_t, hal::imu::kMipMaxPacketSize> bytes{};
+      const std::size_t n = hal::imu::encodeImuSample(sim->imuSample(), hal::imu::MipImuSettings{}, bytes.data(), bytes.size());
+      if (n > 0) imu.write(bytes.data(), n);
+    }
+    if (mocap_on) mocap.send(sim->mocapSample(), t_ns);
+    actuation.sendReplies();
+
+    if (released && since_release == run_ticks && !stop_sent) {
+      app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);
+      operatorCommand(o.operator_socket, "stop", 2.0, reply);
+      stop_sent = true;
+      result.completed = true;
+    }
+    if (!o.lockstep && stop_sent && since_release > run_ticks + 2000) break;  // real time: 4 s for the stop
+  }
+  if (result.final_status.empty()) app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);
+  result.frames = actuation.framesTaken();
+  result.simulated_time = released ? std::min(sim->time(), o.duration) : 0.0;
+  result.fallen = sim->fall().fallen() && sim->fall().fallTime() <= o.duration;
+  result.fall_time = sim->fall().fallTime();
+  result.self_collisions = sim->selfCollisions().eventCount();
+  result.min_capsule_clearance = sim->selfCollisions().minimumClearance();
+  for (int i = 0; i < sim->selfCollisions().storedEvents(); ++i) {
+    result.max_penetration = std::max(result.max_penetration, sim->selfCollisions().event(i).max_penetration);
+  }
+  if (!o.out.empty()) {
+    table.writeCsv((std::filesystem::path(o.out) / "hil.csv").string());
+    JsonSummary j;
+    j.set("completed", result.completed);
+    j.set("error", result.error);
+    j.set("lockstep", o.lockstep);
+    j.set("seed", static_cast<long long>(o.seed));
+    j.set("push_force_n", o.push_force);
+    j.set("fallen", result.fallen);
+    j.set("fall_time_s", result.fall_time);
+    j.set("self_collisions", static_cast<long long>(result.self_collisions));
+    j.set("max_penetration_m", result.max_penetration);
+    j.set("min_capsule_clearance_m", result.min_capsule_clearance);
+    j.set("ticks", static_cast<long long>(result.ticks));
+    j.set("frames", static_cast<long long>(result.frames));
+    j.set("firmware_status", result.final_status);
+    j.write((std::filesystem::path(o.out) / "hil.json").string());
+  }
+  return result;
+}
+
+}  // namespace rmpwbc::sim

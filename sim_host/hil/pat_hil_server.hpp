@@ -1,0 +1,74 @@
+// `pat-sim hil`: Pat's ODE world served to an external robot program (pat-firmware) over the robot's own
+// transports, so that the binary that runs on the robot is the binary that is tested:
+//   motors   the emulated MIT-mode motor controllers on a CAN transport the program connects to
+//            (a UNIX-domain SOCK_SEQPACKET socket carrying struct can_frame: `can.bus = unix:<path>`)
+//   IMU      MIP packets (the 3DM-GX5's) written to a pseudo-terminal, linked at a fixed path (`imu.device`)
+//   mocap    the project's 72-byte UDP packets to 127.0.0.1:<port> (`mocap.port`)
+//   operator the simulator plays the operator on the program's socket: `hold` at start, `step` after the hold,
+//            `stop` at the end (as a person would with pat-ctl), at fixed simulated times.
+//
+// Lockstep (default): the world advances one control period per SYNC frame the program sends after its tick's
+// commands (hal/can/lockstep_transport.hpp), and the program waits for this period's sensor samples, so a run is
+// deterministic. Real time: the world advances on its own 500 Hz clock whatever the program does.
+//
+// The robot is held by the base in the air while the program ramps its joints (HOLD); at `step` the simulator
+// sets it down on the ground in the standing posture and restarts the clock and the sensor noise from the seed
+// (time 0), which is exactly how an in-process `pat-sim push` run starts: from there the two runs see the same
+// inputs and, in lockstep, give the same trajectory.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace rmpwbc::sim {
+
+enum class HilFaultKind : std::uint8_t { kSilenceMotor, kStopImu, kStopMocap };
+
+struct HilFault {
+  HilFaultKind kind = HilFaultKind::kSilenceMotor;
+  int motor_id = 0;     // kSilenceMotor
+  double time = 0.0;    // s after the release (controller time)
+};
+
+struct HilOptions {
+  bool lockstep = true;
+  std::string can_socket = "/tmp/pat-hil/can0";
+  std::string imu_link = "/tmp/pat-hil/imu";        // symlink to the pseudo-terminal's slave
+  int mocap_port = 24601;
+  std::string operator_socket = "/tmp/pat-hil/operator.sock";
+  double hold_time = 1.0;         // s of HOLD (simulated) before `step`
+  double duration = 10.0;         // s after the release
+  std::uint64_t seed = 1;
+  double push_force = 0.0;        // N; 0: none
+  double push_direction_deg = 90.0;
+  double push_start = 2.14;       // s after the release
+  double push_duration = 0.02;
+  std::vector<HilFault> faults;
+  std::string out;                // folder for hil.csv and hil.json; empty: none
+  double connect_timeout = 20.0;  // s: how long to wait for the program (its socket, its CAN connection)
+};
+
+struct HilResult {
+  bool completed = false;         // ran the whole duration with the program answering
+  std::string error;              // why not, if not
+  bool fallen = false;
+  double fall_time = -1.0;
+  std::uint64_t self_collisions = 0;
+  double max_penetration = 0.0;
+  double min_capsule_clearance = 0.0;
+  double simulated_time = 0.0;    // after the release
+  std::uint64_t ticks = 0;        // control periods run in all (hold included)
+  std::uint64_t frames = 0;       // CAN frames taken from the program (SYNC excluded)
+  std::string final_status;       // the program's `status` at the end
+  [[nodiscard]] bool success() const { return completed && !fallen && self_collisions == 0; }
+};
+
+HilResult runHilServer(const HilOptions& options);
+
+// pat-sim hil [options]: parses the command line (strict: unknown or malformed options are errors, exit 2), runs
+// the server, prints the summary. Returns the exit code: 0 recovered/standing, 1 fell, collided or the program
+// failed, 2 bad input.
+int runHilCommand(int argc, char** argv);
+
+}  // namespace rmpwbc::sim

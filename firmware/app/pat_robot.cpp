@@ -107,7 +107,7 @@ std::string PatRobot::startUp(std::string& report) {
 bool PatRobot::busActive() const { return bus_open_; }
 
 double PatRobot::secondsInState() const {
-  return static_cast<double>(tick_ - lifecycle_.enteredAtTick()) * 1e-6 * config_.period_us;
+  return static_cast<double>(tick_ - state_entry_tick_) * 1e-6 * config_.period_us;
 }
 
 int PatRobot::run(const std::atomic<int>& stop_signal) {
@@ -154,6 +154,10 @@ void PatRobot::tick(std::int64_t now_ns, bool shutdown) {
     } else if (motorsEnabled(s) && s != LifecycleState::kStop && s != LifecycleState::kDamping) {
       lifecycle_.advance(LifecycleState::kStop, tick_, "signal: shutting down");
     }
+  }
+  if (lifecycle_.transitions() != seen_transitions_) {
+    seen_transitions_ = lifecycle_.transitions();
+    enterState();
   }
   switch (lifecycle_.state()) {
     case LifecycleState::kOff: break;
@@ -318,13 +322,28 @@ void PatRobot::actEnable() {
   lifecycle_.advance(LifecycleState::kHold, tick_, "motors enabled, holding");
 }
 
+// What entering a state means, run on the first tick in it (whatever caused the transition).
+void PatRobot::enterState() {
+  state_entry_tick_ = tick_;
+  switch (lifecycle_.state()) {
+    case LifecycleState::kHold: {
+      std::array<double, kJoints> from{};
+      for (int j = 0; j < kJoints; ++j) from[static_cast<std::size_t>(j)] = sensors_.joint_position[j];
+      ramp_.start(from, config_.hold_posture, config_.hold_duration);
+      break;
+    }
+    case LifecycleState::kStep:
+      // A fresh start of the controller: it initialises itself from this tick's sensors (controller time 0).
+      controller_->setConfig(controller_config_);
+      controller_->resetSafety();
+      step_commanded_ = false;
+      break;
+    default: break;
+  }
+}
+
 void PatRobot::actHold() {
   const double t = secondsInState();
-  if (tick_ == lifecycle_.enteredAtTick()) {
-    std::array<double, kJoints> from{};
-    for (int j = 0; j < kJoints; ++j) from[static_cast<std::size_t>(j)] = sensors_.joint_position[j];
-    ramp_.start(from, config_.hold_posture, config_.hold_duration);
-  }
   std::array<double, kJoints> q_des{}, qd_des{};
   ramp_.sample(t, q_des, qd_des);
   for (int j = 0; j < kJoints; ++j) {
@@ -339,17 +358,12 @@ void PatRobot::actHold() {
 }
 
 void PatRobot::actStep() {
-  if (tick_ == lifecycle_.enteredAtTick()) {
-    // A fresh start of the controller: it initialises itself from this tick's sensors (controller time 0).
-    controller_->setConfig(controller_config_);
-    controller_->resetSafety();
-    step_start_tick_ = tick_;
-    step_commanded_ = false;
-  }
-  const std::int64_t k = tick_ - step_start_tick_;
+  const std::int64_t k = tick_ - state_entry_tick_;
   const std::int64_t period_ns = static_cast<std::int64_t>(config_.period_us) * 1000;
   sensors_.timestamp_ns = k * period_ns;
-  if (!step_commanded_ && static_cast<double>(k) * 1e-6 * config_.period_us >= config_.step_start_delay) {
+  // Time as the simulator counts it (ticks times the period in seconds), so both give the command on one tick.
+  const double period_s = 1e-6 * config_.period_us;
+  if (!step_commanded_ && static_cast<double>(k) * period_s >= config_.step_start_delay) {
     controller_->command({gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
     step_commanded_ = true;
   }
@@ -413,7 +427,10 @@ void PatRobot::actDamping(bool is_stop) {
 
 void PatRobot::goOff(const char* reason) {
   if (bus_open_) {
-    if (lockstep_) lockstep_->flush();  // the last frames (exit motor mode) must reach the simulator too
+    if (lockstep_) {
+      if (lockstep_->pendingSync()) lockstep_->flush();  // the last frames (exit motor mode) must reach it too
+      lockstep_->reset();
+    }
     if (unix_ != nullptr) unix_->close(); else socketcan_->close();
     bus_open_ = false;
   }

@@ -60,6 +60,7 @@ class PatRobot {
   void tick(std::int64_t now_ns, bool shutdown);
   void readSensors(std::int64_t now_ns);
   void takeOperatorCommand();
+  void enterState();
   void actConnect();
   void actEnable();
   void actHold();
@@ -94,7 +95,8 @@ class PatRobot {
   TickLogRecord record_{};
   std::int64_t tick_ = 0;
   std::int64_t now_ns_ = 0;
-  std::int64_t step_start_tick_ = 0;
+  std::int64_t state_entry_tick_ = 0;
+  std::uint32_t seen_transitions_ = 0;
   bool step_commanded_ = false;
   bool bus_open_ = false;
   bool shutting_down_ = false;

@@ -71,7 +71,7 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
       if (status == hal::can::CanStatus::kTimeout) return CollectResult::kIdle;
       if (status == hal::can::CanStatus::kBusError) return CollectResult::kClosed;
       if (status != hal::can::CanStatus::kOk) continue;
-      if (frame.id == hal::can::kLockstepSyncId && frame.dlc == 0) {
+      if (hal::can::isLockstepSync(frame)) {
         ++syncs_;
         if (until_sync) return CollectResult::kSync;
         continue;
@@ -81,7 +81,16 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
     }
   }
 
-  void sendReplies() { motors_->sendReplies(); }
+  // The replies; in lockstep followed by the SYNC that closes this period's answer.
+  void sendReplies(bool lockstep) {
+    motors_->sendReplies();
+    if (lockstep) {
+      hal::can::CanFrame sync;
+      sync.id = hal::can::kLockstepSyncId;
+      sync.dlc = 0;
+      transport_.send(sync);
+    }
+  }
   motors::EmulatedMotorSet<kJoints>& motors() { return *motors_; }
   [[nodiscard]] std::uint64_t framesTaken() const { return frames_; }
   [[nodiscard]] std::uint64_t syncs() const { return syncs_; }

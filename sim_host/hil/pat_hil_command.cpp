@@ -19,7 +19,7 @@ constexpr const char* kHilUsage =
     "  --imu <path>                where to link the IMU pseudo-terminal (default /tmp/pat-hil/imu)\n"
     "  --mocap-port <port>         UDP port on 127.0.0.1 for the mocap packets (default 24601)\n"
     "  --operator <path>           pat-firmware's operator socket (default /tmp/pat-hil/operator.sock)\n"
-    "  --hold-time <s>             simulated time in HOLD before `step` (default 1)\n"
+    "  --hold-time <s>             simulated time in HOLD before `step` (default 1.5)\n"
     "  --duration <s>              simulated time after `step` (default 10)\n"
     "  --seed <n>                  sensor-noise seed (default 1)\n"
     "  --push-force <N> --push-direction <deg> --push-start <s> --push-duration <s>\n"

@@ -166,6 +166,7 @@ HilResult runHilServer(const HilOptions& o) {
   bool imu_on = true;
   bool mocap_on = true;
   bool stop_sent = false;
+  std::string step_sequence;  // the `step` command's number, until its outcome is known
   std::int64_t since_release = 0;
   const auto idle = std::chrono::microseconds(static_cast<std::int64_t>(o.connect_timeout * 1e6));
   auto next_wake = Clock::now();
@@ -185,12 +186,23 @@ HilResult runHilServer(const HilOptions& o) {
       break;
     }
     ++result.ticks;
+    if (!step_sequence.empty()) {
+      // The program took `step` on the tick that just ended: it must have accepted it.
+      std::string outcome;
+      app::operatorRequest(o.operator_socket, "result " + step_sequence, 2000, outcome);
+      if (outcome != "accepted") {
+        result.error = "pat-firmware did not accept `step`: " + outcome;
+        break;
+      }
+      step_sequence.clear();
+    }
     if (!released && static_cast<std::int64_t>(result.ticks) > hold_ticks) {
       // The operator sets the robot down and commands `step`: from here the run is an in-process run's.
       if (!operatorCommand(o.operator_socket, "step", 2.0, reply)) {
         result.error = "pat-firmware did not take `step` (" + reply + ")";
         break;
       }
+      step_sequence = reply.substr(7);  // "queued <n>"
       sim->reset(standingConfiguration({}), Pat::TangentVector::Zero());
       if (o.push_force != 0.0 && o.push_duration > 0.0) {
         const double a = o.push_direction_deg * std::numbers::pi / 180.0;
@@ -235,7 +247,7 @@ HilResult runHilServer(const HilOptions& o) {
       if (n > 0) imu.write(bytes.data(), n);
     }
     if (mocap_on) mocap.send(sim->mocapSample(), t_ns);
-    actuation.sendReplies();
+    actuation.sendReplies(o.lockstep);
 
     if (released && since_release == run_ticks && !stop_sent) {
       app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);

@@ -37,7 +37,7 @@ struct HilOptions {
   std::string imu_link = "/tmp/pat-hil/imu";        // symlink to the pseudo-terminal's slave
   int mocap_port = 24601;
   std::string operator_socket = "/tmp/pat-hil/operator.sock";
-  double hold_time = 1.0;         // s of HOLD (simulated) before `step`
+  double hold_time = 1.5;         // s of HOLD (simulated) before `step`; the program refuses it before its ramp ends
   double duration = 10.0;         // s after the release
   std::uint64_t seed = 1;
   double push_force = 0.0;        // N; 0: none

@@ -26,3 +26,6 @@ if(RMPWBC_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RMPWBC_SANITI
 else()
   message(STATUS "TickInstructionBudget not registered (needs valgrind and a portable Release build)")
 endif()
+# The MPC solved outside the controller (pat-firmware's MPC thread) equals the inline closed loop bit for bit.
+rmpwbc_add_test(test_mpc_handoff SOURCES test_mpc_handoff.cpp
+                LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim LABELS control)

@@ -154,6 +154,15 @@ void NonRealtimeService::drainRecords() {
       last_result_sequence_ = r.command_sequence;
       last_result_ = r.command_result.data();
     }
+    // Every lifecycle transition since the last record, in order, on the program's output.
+    for (std::uint32_t n = printed_transitions_ + 1; n <= r.transitions; ++n) {
+      const LifecycleTransition& t = r.history[(n - 1) % kLifecycleHistory];
+      if (t.number != n) continue;  // more than the history holds happened within one tick: cannot happen
+      std::printf("lifecycle: tick %lld: %s -> %s (%s)\n", static_cast<long long>(t.tick), toString(t.from),
+                  toString(t.to), t.reason.data());
+    }
+    if (r.transitions > printed_transitions_) std::fflush(stdout);
+    printed_transitions_ = r.transitions;
     latest_ = r;
     have_latest_ = true;
     if (log_ != nullptr && r.tick % static_cast<std::uint64_t>(config_.log_every_ticks) == 0) {

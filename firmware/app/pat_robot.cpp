@@ -44,11 +44,12 @@ PatRobot::PatRobot(RobotConfig config)
     throw std::runtime_error(config_.controller_config + ": " + error);
   }
   // The MPC runs on its own thread: its result cannot be applied in the tick that posted the request.
-  if (controller_config_.mpc.enabled && controller_config_.mpc_latency_ticks < 1) {
+  if (config_.mpc_thread && controller_config_.mpc.enabled && controller_config_.mpc_latency_ticks < 1) {
     throw std::runtime_error(config_.controller_config +
                              ": mpc.latency_ticks must be >= 1 for pat-firmware (the MPC solves on its own thread)");
   }
-  controller_->setMpcExecution(control::MpcExecution::kExternal);
+  // Inline (realtime.mpc_thread = false) exists to measure what the thread saves: the solve then stretches ticks.
+  controller_->setMpcExecution(config_.mpc_thread ? control::MpcExecution::kExternal : control::MpcExecution::kInline);
   mpc_.configure(controller_config_.mpc, controller_config_.srb);
 
   if (config_.can_kind == CanKind::kUnix) {
@@ -99,7 +100,11 @@ std::string PatRobot::startUp(std::string& report) {
   hal::rt::RealtimeSettings worker;
   worker.fifo_priority = config_.mpc_priority;
   worker.cpu = config_.mpc_cpu;
-  report += "\nMPC thread: " + mpc_.start(worker, std::chrono::microseconds(100));
+  if (config_.mpc_thread) {
+    report += "\nMPC thread: " + mpc_.start(worker, std::chrono::microseconds(100));
+  } else {
+    report += "\nMPC: inline in the control tick (realtime.mpc_thread = false)";
+  }
   service_.start();
   return {};
 }
@@ -210,10 +215,13 @@ void PatRobot::readSensors(std::int64_t now_ns) {
   }
   // Lockstep: the simulator writes one IMU packet and one mocap datagram per control period it ran; wait for
   // this period's so that the sample used is always the same one (the serial line delivers asynchronously).
+  // A stream that has gone stale is not waited for any more (its loss is being handled, not awaited).
   const bool wait = config_.loop_mode == LoopMode::kLockstep && lockstep_ && busActive();
   const std::int64_t wait_us = static_cast<std::int64_t>(config_.lockstep_timeout_ms) * 1000;
+  const std::int64_t imu_stale_ns = static_cast<std::int64_t>(config_.imu_stale_ms) * 1'000'000;
+  const std::int64_t mocap_stale_ns = static_cast<std::int64_t>(config_.mocap_stale_ms) * 1'000'000;
   record_.imu_fresh = false;
-  if (wait) {
+  if (wait && imu_.sampleAgeNs(now_ns) <= imu_stale_ns) {
     while (imu_.packets() < lockstep_->syncs() && imu_.waitReadable(wait_us)) {
       if (imu_.poll(now_ns, sensors_.imu) == hal::imu::ImuPollStatus::kNewSample) record_.imu_fresh = true;
     }
@@ -221,7 +229,7 @@ void PatRobot::readSensors(std::int64_t now_ns) {
     record_.imu_fresh = true;
   }
   record_.mocap_fresh = false;
-  if (wait) {
+  if (wait && mocap_.sampleAgeNs(now_ns) <= mocap_stale_ns) {
     const auto received = [this] { return mocap_.receiver().accepted() + mocap_.receiver().rejected(); };
     while (received() < lockstep_->syncs() && mocap_.waitReadable(wait_us)) {
       if (mocap_.poll(now_ns, sensors_.mocap) == hal::mocap::MocapPollStatus::kNewSample) record_.mocap_fresh = true;
@@ -229,8 +237,6 @@ void PatRobot::readSensors(std::int64_t now_ns) {
   } else if (mocap_.poll(now_ns, sensors_.mocap) == hal::mocap::MocapPollStatus::kNewSample) {
     record_.mocap_fresh = true;
   }
-  const std::int64_t imu_stale_ns = static_cast<std::int64_t>(config_.imu_stale_ms) * 1'000'000;
-  const std::int64_t mocap_stale_ns = static_cast<std::int64_t>(config_.mocap_stale_ms) * 1'000'000;
   if (imu_.sampleAgeNs(now_ns) > imu_stale_ns) sensors_.fault_flags |= io::kFaultImuStale;
   if (config_.mocap_required && mocap_.sampleAgeNs(now_ns) > mocap_stale_ns) sensors_.fault_flags |= io::kFaultMocapStale;
   sensors_.mocap.valid = mocap_.sampleAgeNs(now_ns) <= mocap_stale_ns && sensors_.mocap.valid;
@@ -446,6 +452,10 @@ void PatRobot::publishRecord() {
   r.state = lifecycle_.state();
   r.fault_latched = lifecycle_.faultLatched();
   copyText(r.reason, lifecycle_.reason());
+  if (r.transitions != lifecycle_.transitions()) {
+    r.transitions = lifecycle_.transitions();
+    r.history = lifecycle_.history();
+  }
   r.control_thread_allocations = hal::alloc::threadHeapAllocations() - allocations_at_start_;
   copyVector<kJoints>(r.q, sensors_.joint_position);
   copyVector<kJoints>(r.qd, sensors_.joint_velocity);

@@ -127,6 +127,7 @@ RobotConfig parseRobotConfig(const std::string& text, const std::string& origin)
   c.mpc_priority = r.integer("realtime.mpc_priority", 1, 99);
   c.mpc_cpu = r.integer("realtime.mpc_cpu", -1, 1023);
   c.realtime_required = r.boolean("realtime.required");
+  c.mpc_thread = r.boolean("realtime.mpc_thread");
   if (c.mpc_priority >= c.control_priority) {
     throw ConfigError(origin + ": realtime.mpc_priority: must be below realtime.control_priority (" +
                       std::to_string(c.control_priority) + "): the MPC must never preempt the control tick");

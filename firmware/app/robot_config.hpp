@@ -51,6 +51,7 @@ struct RobotConfig {
   int mpc_priority = 60;                   // the MPC thread: below the control thread
   int mpc_cpu = -1;
   bool realtime_required = false;          // refuse to start without SCHED_FIFO and locked memory
+  bool mpc_thread = true;                  // false: the MPC solves inside the control tick (for comparison only)
 
   // [loop]
   LoopMode loop_mode = LoopMode::kRealtime;

@@ -54,15 +54,28 @@ constexpr bool motorsEnabled(LifecycleState s) {
          s == LifecycleState::kStop || s == LifecycleState::kDamping;
 }
 
+inline constexpr std::size_t kLifecycleReasonSize = 96;
+
+// One transition, for the log: the last kLifecycleHistory of them are kept.
+struct LifecycleTransition {
+  std::uint32_t number = 0;  // 1, 2, ...
+  LifecycleState from = LifecycleState::kOff;
+  LifecycleState to = LifecycleState::kOff;
+  std::int64_t tick = 0;
+  std::array<char, kLifecycleReasonSize> reason{};
+};
+inline constexpr std::size_t kLifecycleHistory = 8;
+
 class RobotLifecycle {
  public:
-  static constexpr std::size_t kReasonSize = 96;
+  static constexpr std::size_t kReasonSize = kLifecycleReasonSize;
 
   [[nodiscard]] LifecycleState state() const { return state_; }
   [[nodiscard]] const char* reason() const { return reason_.data(); }
   [[nodiscard]] bool faultLatched() const { return fault_latched_; }
   [[nodiscard]] std::int64_t enteredAtTick() const { return entered_tick_; }
   [[nodiscard]] std::uint32_t transitions() const { return transitions_; }
+  [[nodiscard]] const std::array<LifecycleTransition, kLifecycleHistory>& history() const { return history_; }
 
   // An operator command; returns nullptr when taken, or why it was refused (a static sentence).
   const char* request(OperatorCommand command, std::int64_t tick, bool hold_ramp_done) {
@@ -106,13 +119,8 @@ class RobotLifecycle {
 
   // The program's own progress: CONNECT -> ENABLE -> HOLD, STOP/DAMPING -> OFF. Keeps a latched reason.
   void advance(LifecycleState next, std::int64_t tick, const char* reason) {
-    if (fault_latched_ && (next == LifecycleState::kOff || next == LifecycleState::kDamping)) {
-      state_ = next;
-      entered_tick_ = tick;
-      ++transitions_;
-      return;
-    }
-    enter(next, tick, reason);
+    enter(next, tick, fault_latched_ && (next == LifecycleState::kOff || next == LifecycleState::kDamping) ? reason_.data()
+                                                                                                         : reason);
   }
 
   // CONNECT/ENABLE failed: OFF with the reason latched.
@@ -123,10 +131,16 @@ class RobotLifecycle {
 
  private:
   void enter(LifecycleState next, std::int64_t tick, const char* reason) {
+    LifecycleTransition& t = history_[transitions_ % kLifecycleHistory];
+    t.number = transitions_ + 1;
+    t.from = state_;
+    t.to = next;
+    t.tick = tick;
+    std::snprintf(t.reason.data(), t.reason.size(), "%s", reason);
+    if (reason != reason_.data()) std::snprintf(reason_.data(), reason_.size(), "%s", reason);
     state_ = next;
     entered_tick_ = tick;
     ++transitions_;
-    std::snprintf(reason_.data(), reason_.size(), "%s", reason);
   }
 
   LifecycleState state_ = LifecycleState::kOff;
@@ -134,6 +148,7 @@ class RobotLifecycle {
   bool fault_latched_ = false;
   std::int64_t entered_tick_ = 0;
   std::uint32_t transitions_ = 0;
+  std::array<LifecycleTransition, kLifecycleHistory> history_{};
 };
 
 }  // namespace rmpwbc::app

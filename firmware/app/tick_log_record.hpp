@@ -18,6 +18,8 @@ struct TickLogRecord {
   LifecycleState state = LifecycleState::kOff;
   bool fault_latched = false;
   std::array<char, RobotLifecycle::kReasonSize> reason{};
+  std::uint32_t transitions = 0;
+  std::array<LifecycleTransition, kLifecycleHistory> history{};
 
   // Timing of this tick (ns); wake latency is 0 in lockstep.
   std::int64_t wake_latency_ns = 0;

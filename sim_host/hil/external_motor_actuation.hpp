@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 
 #include "hal/can/can_transport.hpp"
@@ -40,6 +41,7 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
   // released at this instant continues exactly as the in-process run does.
   void reset(const JointVector& q, const JointVector& qd) override {
     motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(transport_, mapping_, settings_);
+    applyAbsent();
     hal::can::CanFrame enter;
     for (int j = 0; j < kJoints; ++j) {
       hal::motor::packSpecial(mapping_[static_cast<std::size_t>(j)].motor_id,
@@ -77,11 +79,34 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
         continue;
       }
       ++frames_;
+      account(frame);
       motors_->dispatch(frame);
     }
   }
 
   // The replies; in lockstep followed by the SYNC that closes this period's answer.
+  // What the robot program put on the bus, by kind, from the moment watch() was called: what a safe shutdown
+  // must look like (damping commands, then "exit motor mode" to every motor) is read back from the bus itself.
+  struct BusAccount {
+    std::uint64_t damping_commands = 0;       // kp = 0, kd > 0, no feed-forward
+    std::uint64_t zero_torque_commands = 0;   // kp = kd = 0
+    std::uint64_t other_commands = 0;
+    std::array<std::uint32_t, static_cast<std::size_t>(kJoints)> exits{};  // "exit motor mode" per motor
+    std::uint64_t commands_after_exit = 0;    // a motor commanded again after it was told to exit: wrong
+  };
+  void watch() {
+    watching_ = true;
+    account_ = BusAccount{};
+  }
+  [[nodiscard]] const BusAccount& account() const { return account_; }
+  // Motors that never answer (a motor missing from the bus at start-up).
+  void setAbsent(int motor_id) {
+    for (int j = 0; j < kJoints; ++j) {
+      if (mapping_[static_cast<std::size_t>(j)].motor_id == motor_id) absent_[static_cast<std::size_t>(j)] = true;
+    }
+    applyAbsent();
+  }
+
   void sendReplies(bool lockstep) {
     motors_->sendReplies();
     if (lockstep) {
@@ -100,6 +125,37 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
   Mapping mapping_;
   motors::EmulatedMotorSettings settings_;
   std::unique_ptr<motors::EmulatedMotorSet<kJoints>> motors_;
+  void applyAbsent() {
+    for (int j = 0; j < kJoints; ++j) {
+      if (absent_[static_cast<std::size_t>(j)]) motors_->motor(j).setResponding(false);
+    }
+  }
+
+  void account(const hal::can::CanFrame& frame) {
+    if (!watching_) return;
+    for (int j = 0; j < kJoints; ++j) {
+      const auto& m = mapping_[static_cast<std::size_t>(j)];
+      if (m.motor_id != frame.id) continue;
+      const hal::motor::SpecialCommand special = hal::motor::classifySpecial(frame);
+      if (special == hal::motor::SpecialCommand::kExitMotorMode) {
+        ++account_.exits[static_cast<std::size_t>(j)];
+      } else if (special == hal::motor::SpecialCommand::kNone) {
+        if (account_.exits[static_cast<std::size_t>(j)] > 0) ++account_.commands_after_exit;
+        hal::motor::MitCommand c;
+        if (hal::motor::unpackCommand(frame, hal::motor::motorSpec(m.type).ranges, c) != hal::motor::CodecError::kNone) return;
+        // The protocol's 12-bit steps: kp = 0 and kd = 0 decode exactly, t_ff = 0 to half a step.
+        const double t_step = (hal::motor::motorSpec(m.type).ranges.t_max - hal::motor::motorSpec(m.type).ranges.t_min) / 4095.0;
+        if (c.kp == 0.0 && c.kd == 0.0) ++account_.zero_torque_commands;
+        else if (c.kp == 0.0 && c.kd > 0.0 && std::abs(c.t_ff) <= t_step) ++account_.damping_commands;
+        else ++account_.other_commands;
+      }
+      return;
+    }
+  }
+
+  std::array<bool, static_cast<std::size_t>(kJoints)> absent_{};
+  bool watching_ = false;
+  BusAccount account_{};
   std::uint64_t frames_ = 0;
   std::uint64_t syncs_ = 0;
 };

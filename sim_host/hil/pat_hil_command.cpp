@@ -25,6 +25,7 @@ constexpr const char* kHilUsage =
     "  --push-force <N> --push-direction <deg> --push-start <s> --push-duration <s>\n"
     "                              one push on the base, times after `step` (defaults 0, 90, 2.14, 0.02)\n"
     "  --fault motor:<id>@<s> | imu@<s> | mocap@<s>   silence a motor, the IMU or motion capture at a time\n"
+    "  --absent-motor <id>         a motor that never answers (pat-firmware must refuse to start)\n"
     "  --out <folder>              write hil.csv (true state per tick) and hil.json\n"
     "  --timeout <s>               how long to wait for pat-firmware (default 20)\n"
     "Exit codes: 0 the robot stepped without falling or colliding and pat-firmware stayed in STEP, 1 otherwise,\n"
@@ -116,6 +117,8 @@ int runHilCommand(int argc, char** argv) {
       o.push_duration = number(a, value(), 0.0, 10.0);
     } else if (a == "--fault") {
       o.faults.push_back(parseFault(value()));
+    } else if (a == "--absent-motor") {
+      o.absent_motors.push_back(static_cast<int>(integer(a, value(), 1, 255)));
     } else if (a == "--out") {
       o.out = value();
       if (o.out.empty()) fail("--out needs a folder");
@@ -133,8 +136,8 @@ int runHilCommand(int argc, char** argv) {
     const bool firmware_stepping = r.final_status.find("state: STEP") != std::string::npos;
     std::printf("hil (%s): %s after %.3f s simulated (%llu ticks in all, %llu CAN frames from pat-firmware)\n",
                 o.lockstep ? "lockstep" : "realtime",
-                !r.completed ? "INCOMPLETE" : r.fallen ? "FELL" : r.self_collisions > 0 ? "COLLIDED"
-                : firmware_stepping ? "stepping" : "FIRMWARE STOPPED",
+                r.fallen ? "FELL" : r.self_collisions > 0 ? "COLLIDED"
+                : !r.stepped ? "NOT STEPPED" : !r.completed || !firmware_stepping ? "FIRMWARE STOPPED" : "stepping",
                 r.simulated_time, static_cast<unsigned long long>(r.ticks), static_cast<unsigned long long>(r.frames));
     if (!r.error.empty()) std::printf("  error: %s\n", r.error.c_str());
     if (o.push_force != 0.0) {
@@ -152,6 +155,11 @@ int runHilCommand(int argc, char** argv) {
       if (end == std::string::npos) break;
       start = end + 1;
     }
+    std::printf("  on the bus after the run: damping commands %llu, zero-torque %llu, other %llu; exit motor mode per "
+                "motor:", static_cast<unsigned long long>(r.damping_commands),
+                static_cast<unsigned long long>(r.zero_torque_commands), static_cast<unsigned long long>(r.other_commands));
+    for (std::uint32_t e : r.exits) std::printf(" %u", e);
+    std::printf("; commands after exit %llu\n", static_cast<unsigned long long>(r.commands_after_exit));
     if (!o.out.empty()) std::printf("  wrote %s/hil.{csv,json}\n", o.out.c_str());
     return r.success() && firmware_stepping ? 0 : 1;
   } catch (const std::exception& e) {

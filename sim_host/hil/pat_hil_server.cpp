@@ -145,6 +145,7 @@ HilResult runHilServer(const HilOptions& o) {
   auto sim = std::make_unique<PatSimulation>(Pat::kDescription, settings, std::move(actuation_owner));
   sim->reset(heldConfiguration(), Pat::TangentVector::Zero());
   sim->holdBase(true);
+  for (int id : o.absent_motors) actuation.setAbsent(id);
 
   std::string reply;
   if (!operatorCommand(o.operator_socket, "hold", o.connect_timeout, reply)) {
@@ -195,6 +196,9 @@ HilResult runHilServer(const HilOptions& o) {
         break;
       }
       step_sequence.clear();
+      result.stepped = true;
+      // From now on a stop of the program's own (a fault, a signal) is read back from the bus.
+      actuation.watch();
     }
     if (!released && static_cast<std::int64_t>(result.ticks) > hold_ticks) {
       // The operator sets the robot down and commands `step`: from here the run is an in-process run's.
@@ -251,6 +255,7 @@ HilResult runHilServer(const HilOptions& o) {
 
     if (released && since_release == run_ticks && !stop_sent) {
       app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);
+      if (result.final_status.find("state: STEP") != std::string::npos) actuation.watch();  // the operator's stop
       operatorCommand(o.operator_socket, "stop", 2.0, reply);
       stop_sent = true;
       result.completed = true;
@@ -259,6 +264,12 @@ HilResult runHilServer(const HilOptions& o) {
   }
   if (result.final_status.empty()) app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);
   result.frames = actuation.framesTaken();
+  const auto& bus = actuation.account();
+  result.damping_commands = bus.damping_commands;
+  result.zero_torque_commands = bus.zero_torque_commands;
+  result.other_commands = bus.other_commands;
+  result.commands_after_exit = bus.commands_after_exit;
+  for (std::size_t j = 0; j < result.exits.size(); ++j) result.exits[j] = bus.exits[j];
   result.simulated_time = released ? std::min(sim->time(), o.duration) : 0.0;
   result.fallen = sim->fall().fallen() && sim->fall().fallTime() <= o.duration;
   result.fall_time = sim->fall().fallTime();
@@ -283,6 +294,9 @@ HilResult runHilServer(const HilOptions& o) {
     j.set("ticks", static_cast<long long>(result.ticks));
     j.set("frames", static_cast<long long>(result.frames));
     j.set("firmware_status", result.final_status);
+    j.set("stepped", result.stepped);
+    j.set("damping_commands", static_cast<long long>(result.damping_commands));
+    j.set("commands_after_exit", static_cast<long long>(result.commands_after_exit));
     j.write((std::filesystem::path(o.out) / "hil.json").string());
   }
   return result;

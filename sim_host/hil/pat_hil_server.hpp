@@ -17,6 +17,7 @@
 // inputs and, in lockstep, give the same trajectory.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -45,6 +46,7 @@ struct HilOptions {
   double push_start = 2.14;       // s after the release
   double push_duration = 0.02;
   std::vector<HilFault> faults;
+  std::vector<int> absent_motors;  // motor ids that never answer (the program must refuse to start)
   std::string out;                // folder for hil.csv and hil.json; empty: none
   double connect_timeout = 20.0;  // s: how long to wait for the program (its socket, its CAN connection)
 };
@@ -61,6 +63,10 @@ struct HilResult {
   std::uint64_t ticks = 0;        // control periods run in all (hold included)
   std::uint64_t frames = 0;       // CAN frames taken from the program (SYNC excluded)
   std::string final_status;       // the program's `status` at the end
+  bool stepped = false;           // the program accepted `step`
+  // What the program put on the bus after the run (or after its own stop, if it stopped first).
+  std::uint64_t damping_commands = 0, zero_torque_commands = 0, other_commands = 0, commands_after_exit = 0;
+  std::array<std::uint32_t, 6> exits{};
   [[nodiscard]] bool success() const { return completed && !fallen && self_collisions == 0; }
 };
 

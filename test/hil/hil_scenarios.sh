@@ -1,0 +1,195 @@
+#!/usr/bin/env bash
+# Hardware-in-the-loop tests: the unmodified pat-firmware binary against `pat-sim hil` over the robot's transports
+# (CAN frames on a UNIX SOCK_SEQPACKET socket, MIP IMU bytes on a pseudo-terminal, mocap UDP), in lockstep.
+#   hil_scenarios.sh <build-dir> <source-dir> <scenario>
+# scenarios: stepping | push-baseline | push-proposed | push-no-avoidance | missing-motor | sigterm |
+#            stale-motor | stale-imu | stale-mocap | config-errors
+# Each scenario prints what it checks and exits non-zero on the first failed check.
+set -uo pipefail
+build=$1 src=$2 scenario=$3
+fw=$build/firmware/app/pat-firmware
+sim=$build/sim_host/app/pat-sim
+ctl=$build/firmware/app/pat-ctl
+work=$(mktemp -d /tmp/pat-hil-test.XXXXXX)
+fw_pid=""
+cleanup() { [ -n "$fw_pid" ] && kill -KILL "$fw_pid" 2>/dev/null; rm -rf "$work"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; echo "--- pat-firmware output:"; cat "$work/fw.out" 2>/dev/null | tail -n 40; echo "--- pat-sim hil output:"; cat "$work/sim.out" 2>/dev/null; exit 1; }
+check() { echo "ok: $*"; }
+
+# The robot configuration that ships for HIL, with this test's own folder, mocap port and timeouts.
+port=$(( 20000 + ($$ % 20000) ))
+make_configs() {  # $1: lockstep timeout (ms); $2: controller configuration file
+  sed -e "s#/tmp/pat-hil#$work#g" -e "s#^port = .*#port = $port#" \
+      -e "s#^lockstep_timeout_ms = .*#lockstep_timeout_ms = $1#" \
+      -e "s#^config = .*#config = $2#" "$src/firmware/app/config/pat-robot-hil.cfg" > "$work/robot.cfg"
+}
+controller_variant() {  # $1: strategy -> a copy of the shipped pat.cfg with the strategy's region and collision RMPs
+  local out=$work/pat-$1.cfg
+  case $1 in
+    baseline) sed -e 's/^region = [a-z]*/region = conservative/' "$src/sim_host/config/pat.cfg" > "$out" ;;
+    proposed) sed -e 's/^region = [a-z]*/region = extended/' "$src/sim_host/config/pat.cfg" > "$out" ;;
+    no-avoidance) sed -e 's/^region = [a-z]*/region = extended/' \
+                      -e '/^\[collision\]/,/^\[/ s/^enabled = true/enabled = false/' "$src/sim_host/config/pat.cfg" > "$out" ;;
+  esac
+  echo "$out"
+}
+# Starts pat-sim hil (it creates the IMU pseudo-terminal and the CAN socket), then pat-firmware.
+start() {  # pat-sim hil options...
+  "$sim" hil --can "$work/can0" --imu "$work/imu" --mocap-port "$port" --operator "$work/operator.sock" \
+         --out "$work/hil" "$@" > "$work/sim.out" 2>&1 &
+  sim_pid=$!
+  for _ in $(seq 100); do [ -e "$work/imu" ] && break; sleep 0.05; done
+  "$fw" --config "$work/robot.cfg" > "$work/fw.out" 2>&1 &
+  fw_pid=$!
+}
+finish() {  # waits for pat-sim, stops pat-firmware with SIGTERM; sets sim_rc, fw_rc
+  wait "$sim_pid"; sim_rc=$?
+  kill -TERM "$fw_pid" 2>/dev/null; wait "$fw_pid"; fw_rc=$?; fw_pid=""
+}
+# Compares the true-state columns (q_*) of two run tables row by row, bit for bit (as printed, %.17g).
+same_trajectory() {  # in-process.csv hil.csv -> prints rows compared; fails on the first difference
+  awk -F, 'FNR == 1 { for (i = 1; i <= NF; ++i) col[FILENAME, $i] = i; if (FILENAME == ARGV[1]) { n = NF; for (i = 1; i <= NF; ++i) name[i] = $i }; next }
+           FILENAME == ARGV[1] { a[FNR] = $0; rows = FNR; next }
+           FNR == 2 { next }   # the release row (t = 0) has no in-process counterpart
+           { r = FNR - 1; if (!(r in a)) next; split(a[r], x, ","); compared++;
+             for (i = 1; i <= n; ++i) if (name[i] ~ /^q_/ || name[i] == "t") {
+               j = col[ARGV[2], name[i]]; if (j && x[i] != $j) { printf "row %d (t = %s) column %s: %s vs %s\n", r, x[1], name[i], x[i], $j; exit 1 } } }
+           END { printf "%d rows compared\n", compared }' "$1" "$2"
+}
+
+case $scenario in
+  stepping|push-baseline|push-proposed|push-no-avoidance)
+    if [ "$scenario" = stepping ]; then strategy=proposed; else strategy=${scenario#push-}; fi
+    make_configs 500 "$(controller_variant "$strategy")"
+    if [ "$scenario" = stepping ]; then
+      args=(--duration 10)
+      "$sim" step --duration 10 --out "$work/inproc" > "$work/inproc.out" 2>&1; inproc_rc=$?
+      inproc_csv=$work/inproc/step.csv
+    else
+      args=(--duration 5.2 --push-force 125 --push-direction 90 --push-start 2.14)
+      "$sim" push --strategy "$strategy" --duration 5.2 --push-force 125 --push-direction 90 --push-start 2.14 \
+             --out "$work/inproc" > "$work/inproc.out" 2>&1; inproc_rc=$?
+      inproc_csv=$work/inproc/push.csv
+    fi
+    cat "$work/inproc.out"
+    start "${args[@]}"; finish
+    cat "$work/sim.out"
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM (expected 0)"
+    check "pat-firmware exited 0 after SIGTERM"
+    for t in "OFF -> CONNECT" "CONNECT -> ENABLE" "ENABLE -> HOLD" "HOLD -> STEP"; do
+      grep -q "lifecycle: .*$t" "$work/fw.out" || fail "no lifecycle transition $t"
+    done
+    # The end: the operator's stop (the robot stepped to the end) or the controller's own safety stop (it fell).
+    if grep -q "lifecycle: .*STEP -> DAMPING (controller safety stop" "$work/fw.out"; then
+      grep -q "lifecycle: .*DAMPING -> OFF" "$work/fw.out" || fail "DAMPING did not end in OFF"
+      check "lifecycle OFF -> CONNECT -> ENABLE -> HOLD -> STEP -> DAMPING (controller safety stop) -> OFF"
+    else
+      grep -q "lifecycle: .*STEP -> STOP (operator: stop)" "$work/fw.out" || fail "no STEP -> STOP"
+      grep -q "lifecycle: .*STOP -> OFF" "$work/fw.out" || fail "STOP did not end in OFF"
+      check "lifecycle OFF -> CONNECT -> ENABLE -> HOLD -> STEP -> STOP -> OFF"
+    fi
+    grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "the control thread allocated after start-up"
+    check "zero heap allocations in the control thread over the run"
+    grep -q "^mpc_requests: [1-9][0-9]* (late 0)$" "$work/fw.out" || fail "MPC results late or no MPC"
+    check "every MPC result from the MPC thread arrived in time"
+    grep -q "log_records: [0-9]* (dropped 0)" "$work/fw.out" || fail "log records dropped"
+    check "no log record dropped"
+    same_trajectory "$inproc_csv" "$work/hil/hil.csv" || fail "the HIL trajectory differs from the in-process run"
+    check "true state bit-identical to the in-process run of the same seed"
+    # Same outcome: the exit codes (0 recovered, 1 fell/collided) and the outcome word.
+    hil_rc=$sim_rc
+    if [ "$scenario" = stepping ]; then
+      [ "$inproc_rc" -eq 0 ] && [ "$hil_rc" -eq 0 ] || fail "stepping: in-process exit $inproc_rc, HIL exit $hil_rc (both must pass)"
+      check "stepping in place 10 s passes pat-sim step's criteria (in-process exit 0, HIL exit 0)"
+    else
+      inproc_word=$(sed -n 's/^push [a-z-]*: \([A-Za-z]*\) .*/\1/p' "$work/inproc.out")
+      hil_word=$(sed -n 's/^hil (lockstep): \([A-Za-z ]*\) after.*/\1/p' "$work/sim.out")
+      case "$inproc_word/$hil_word" in
+        recovered/stepping|FAILED/FELL|collided/COLLIDED|FAILED/FIRMWARE\ STOPPED) ;;
+        *) fail "outcomes differ: in-process '$inproc_word', HIL '$hil_word'" ;;
+      esac
+      check "same outcome: in-process '$inproc_word', HIL '$hil_word'"
+      inproc_fall=$(grep -o "fell (base below 0.25 m) at [0-9.]* s" "$work/inproc.out")
+      hil_fall=$(grep -o "fell (base below 0.25 m) at [0-9.]* s" "$work/sim.out")
+      [ "$inproc_fall" = "$hil_fall" ] || fail "fall times differ: '$inproc_fall' vs '$hil_fall'"
+      [ -z "$inproc_fall" ] || check "same fall: $hil_fall"
+    fi
+    "$ctl" --socket "$work/operator.sock" status > /dev/null 2>&1 && fail "pat-ctl reached a firmware that exited"
+    check "pat-ctl reports an unreachable firmware (exit non-zero)"
+    ;;
+  missing-motor)
+    make_configs 500 "$src/sim_host/config/pat.cfg"
+    start --duration 2 --absent-motor 3 --timeout 10; finish
+    cat "$work/sim.out"
+    grep -q "lifecycle: .*CONNECT -> OFF (motors did not answer: 3 (left_knee))" "$work/fw.out" || fail "CONNECT did not stop naming motor 3"
+    check "start-up stops at CONNECT naming the missing motor: 3 (left_knee)"
+    grep -q "ENABLE" "$work/fw.out" && fail "the firmware enabled motors with one missing"
+    check "no motor was enabled"
+    ;;
+  sigterm)
+    make_configs 500 "$src/sim_host/config/pat.cfg"
+    start --duration 60
+    for _ in $(seq 600); do grep -q "HOLD -> STEP" "$work/fw.out" && break; sleep 0.05; done
+    grep -q "HOLD -> STEP" "$work/fw.out" || fail "never reached STEP"
+    sleep 1
+    kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
+    wait "$sim_pid"
+    cat "$work/sim.out"
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
+    grep -q "STEP -> STOP (signal: shutting down)" "$work/fw.out" || fail "SIGTERM did not lead STEP to STOP"
+    grep -q "STOP -> OFF" "$work/fw.out" || fail "STOP did not end in OFF"
+    check "SIGTERM in STEP: STEP -> STOP -> OFF, exit 0"
+    line=$(grep "on the bus after the run" "$work/sim.out")
+    damping=$(echo "$line" | sed -n 's/.*damping commands \([0-9]*\),.*/\1/p')
+    [ "${damping:-0}" -ge 400 ] || fail "too few damping commands on the bus ($damping; expected 1 s x 500 Hz x 6 motors)"
+    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "not exactly one exit-motor-mode frame per motor, last: $line"
+    check "read back from the bus: $damping damping commands, then one exit-motor-mode frame per motor and nothing after"
+    ;;
+  stale-motor|stale-imu|stale-mocap)
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    case $scenario in
+      stale-motor) fault=motor:3@1.0; reason="motor 3 (left_knee) stopped answering" ;;
+      stale-imu) fault=imu@1.0; reason="IMU stale" ;;
+      stale-mocap) fault=mocap@1.0; reason="motion capture stale" ;;
+    esac
+    start --duration 3 --fault "$fault"; finish
+    cat "$work/sim.out"
+    grep -q "lifecycle: .*STEP -> DAMPING ($reason" "$work/fw.out" || fail "no STEP -> DAMPING with reason '$reason'"
+    grep -q "lifecycle: .*DAMPING -> OFF ($reason" "$work/fw.out" || fail "DAMPING did not end in OFF with the reason kept"
+    check "$fault: STEP -> DAMPING -> OFF, reason '$reason' latched"
+    line=$(grep "on the bus after the run" "$work/sim.out")
+    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+    check "damping then one exit-motor-mode frame per motor: $line"
+    ;;
+  config-errors)
+    base=$src/firmware/app/config/pat-robot-hil.cfg
+    try() {  # $1: description, $2: sed expression producing the bad file, $3: text the error must contain
+      sed -e "$2" "$base" > "$work/bad.cfg"
+      out=$("$fw" --config "$work/bad.cfg" --check 2>&1); rc=$?
+      [ $rc -eq 1 ] || fail "$1: exit $rc (expected 1): $out"
+      echo "$out" | grep -qF "$3" || fail "$1: message does not name it ('$3'): $out"
+      check "$1 -> $out"
+    }
+    try "missing key" '/^reply_timeout_us/d' "missing key 'can.reply_timeout_us'"
+    try "unknown key" 's/^\(baud = .*\)/\1\nbaudrate = 5/' "imu.baudrate"
+    try "duplicated key" 's/^\(stale_ms = 10.*\)/\1\nstale_ms = 20/' "'imu.stale_ms' is repeated"
+    try "out of range" 's/^control_priority = 80/control_priority = 120/' "realtime.control_priority: 120 is outside the allowed range [1, 99]"
+    try "bad transport" 's#^bus = .*#bus = serial:/dev/ttyS0#' "can.bus"
+    try "bad motor direction" 's/^left_knee.direction = 1/left_knee.direction = 0/' "motors.left_knee.direction"
+    try "duplicate motor id" 's/^right_knee.id = 6/right_knee.id = 5/' "motors."
+    try "MPC priority above control" 's/^mpc_priority = 60/mpc_priority = 90/' "realtime.mpc_priority"
+    out=$("$fw" --config "$work/none.cfg" 2>&1); [ $? -eq 1 ] && echo "$out" | grep -q "cannot open" || fail "missing file: $out"
+    check "missing file -> $out"
+    out=$("$fw" --config "$work" 2>&1); [ $? -eq 1 ] && echo "$out" | grep -q "not a regular file" || fail "directory: $out"
+    check "a directory -> $out"
+    out=$("$fw" --bogus 2>&1); [ $? -eq 2 ] || fail "unknown option must exit 2: $out"
+    check "unknown option -> exit 2"
+    out=$("$ctl" --socket "$work/none.sock" step 2>&1); [ $? -eq 1 ] && echo "$out" | grep -q "cannot reach" || fail "pat-ctl without firmware: $out"
+    check "pat-ctl without a firmware -> $out"
+    out=$("$ctl" jump 2>&1); [ $? -eq 2 ] || fail "pat-ctl unknown command must exit 2: $out"
+    check "pat-ctl unknown command -> exit 2"
+    ;;
+  *) echo "unknown scenario $scenario"; exit 2 ;;
+esac
+echo "PASS: $scenario"

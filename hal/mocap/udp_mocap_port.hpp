@@ -48,7 +48,7 @@ class UdpMocapPort {
  private:
   int fd_ = -1;
   int bound_port_ = 0;
-  MocapReceiver receiver_{};
+  MocapReceiver receiver_;
   std::array<std::uint8_t, 128> buffer_{};
   bool have_sample_ = false;
   std::int64_t last_sample_ns_ = 0;

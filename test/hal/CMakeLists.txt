@@ -5,3 +5,5 @@ rmpwbc_add_test(test_mit_protocol SOURCES test_mit_protocol.cpp test_joint_mappi
 rmpwbc_add_test(test_socketcan SOURCES test_socketcan.cpp LIBS rmpwbc::hal_socketcan LABELS hal)
 rmpwbc_add_test(test_rt SOURCES test_rt.cpp LIBS rmpwbc::hal_rt rmpwbc::loop_runner LABELS hal)
 rmpwbc_add_test(test_parsers SOURCES test_parsers.cpp LIBS rmpwbc::hal_imu rmpwbc::hal_mocap LABELS hal)
+rmpwbc_add_test(test_process_transports SOURCES test_process_transports.cpp
+                LIBS rmpwbc::hal_unixcan rmpwbc::hal_imu rmpwbc::hal_mocap rmpwbc::hal_rt LABELS hal)

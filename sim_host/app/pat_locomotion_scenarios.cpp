@@ -91,7 +91,9 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       r.max_yaw = std::max(r.max_yaw, std::abs(yaw));
     }
     for (int f = 0; f < 2; ++f) {
-      if (!was_contact[f] && st.in_contact[f]) {
+      // Touchdowns are the gait's while it steps: after a safety stop the damped legs fold wherever they fall,
+      // which is neither a planned footstep nor a crossing step.
+      if (!was_contact[f] && st.in_contact[f] && st.safety == safety::SafetyState::kRunning) {
         Touchdown td;
         td.foot = f;
         td.time = s.time();

@@ -11,3 +11,13 @@ target_compile_definitions(rmpwbc_pat_scenarios PRIVATE
 
 add_executable(pat-sim pat_sim_main.cpp)
 target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios)
+
+# Mini Cheetah's high-speed self-collision experiment (welded upside down; none / APF / CBF / RMP) and mc-sim.
+add_library(rmpwbc_mc_scenarios STATIC mc_collision_scenario.cpp mc_collision_sweep.cpp mc_collision_outputs.cpp
+            progress_line.cpp)
+add_library(rmpwbc::mc_scenarios ALIAS rmpwbc_mc_scenarios)
+target_link_libraries(rmpwbc_mc_scenarios PUBLIC rmpwbc::sim_world rmpwbc::sim_detectors rmpwbc::sim_sensors
+                      rmpwbc::sim_plot rmpwbc::collision rmpwbc::model_mini_cheetah Threads::Threads)
+
+add_executable(mc-sim mc_sim_main.cpp)
+target_link_libraries(mc-sim PRIVATE rmpwbc::mc_scenarios)

@@ -188,6 +188,8 @@ void OdeWorld::Impl::build(const DescriptionView& d) {
     dBodySetGyroscopicMode(body, 1);
     ode_bodies[i] = body;
   }
+  // A kinematic body is not moved by forces or joints: a weld to the world without a constraint row to drift.
+  if (settings.fixed_base) dBodySetKinematic(ode_bodies[0]);
   // Identity quaternion (x, y, z, w) = (0, 0, 0, 1) at index 6.
   std::vector<double> zero_q(static_cast<std::size_t>(7 + num_joints), 0.0);
   zero_q.at(6) = 1.0;

@@ -51,6 +51,9 @@ struct WorldSettings {
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};        // m/s^2, world frame
   ContactParameters contact;
   bool ground = true;                              // the plane z = 0
+  // The base held where setState puts it (ODE kinematic body: infinite mass, moves only with the velocity
+  // setState gives it, normally zero), e.g. a robot welded to a test stand. Its joints see the weld's reaction.
+  bool fixed_base = false;
   bool joint_limits = true;
   bool joint_friction = true;                      // description damping + dry friction
   bool rotor_inertia = true;                       // reflected rotor inertia (see above)

@@ -112,6 +112,36 @@ collision::FixedBaseCollisionConfig controllerConfig(CollisionMethod method, dou
   return c;
 }
 
+void manoeuvreState(const Manoeuvre& m, double t, Robot::ConfigVector& q, Robot::TangentVector& v) {
+  const auto& desc = Robot::kDescription;
+  const Eigen::Matrix3d Rw = weldedRotation();
+  std::array<wbc::PointReference, kNumFeet> feet_body{};
+  manoeuvreFeet(m, t, feet_body);
+  std::array<Eigen::Vector3d, kNumFeet> feet_world{};
+  for (std::size_t f = 0; f < feet_world.size(); ++f) feet_world[f] = Rw * feet_body[f].position;
+  q = Robot::ConfigVector::Zero();
+  q.segment<4>(3) = Eigen::Quaterniond(Rw).coeffs();
+  for (int f = 0; f < kNumFeet; ++f) {
+    const bool front = kSx[static_cast<std::size_t>(f)] > 0.0;
+    q.segment<3>(7 + 3 * f) << 0.0, front ? 0.4 : -1.0, 1.2;  // knees bent, feet towards the middle
+  }
+  solveFeet(feet_world, q);
+  for (int j = 0; j < kNumJoints; ++j) {
+    const auto& b = desc.bodies[static_cast<std::size_t>(j + 1)];
+    if (q[7 + j] < b.position_lower || q[7 + j] > b.position_upper)
+      throw std::runtime_error(std::string("mc: the manoeuvre violates the limits of ") + b.joint_name);
+  }
+  v = Robot::TangentVector::Zero();
+  Robot::Data d;
+  Robot::updateKinematics(d, q, v);
+  Robot::computeFootKinematics(d);
+  for (int f = 0; f < kNumFeet; ++f) {
+    const auto uf = static_cast<std::size_t>(f);
+    const Eigen::Matrix3d J = d.foot_jacobian[uf].block<3, 3>(0, 6 + 3 * f);
+    v.segment<3>(6 + 3 * f) = J.partialPivLu().solve(Rw * feet_body[uf].velocity);
+  }
+}
+
 TrialResult runTrial(const TrialSettings& s) {
   if (!(s.duration > 0.0) || !(s.control_period > 0.0) || !(s.physics_step > 0.0) || !std::isfinite(s.duration) ||
       s.duration > 3600.0)
@@ -130,39 +160,16 @@ TrialResult runTrial(const TrialSettings& s) {
   const std::vector<std::pair<int, int>> pairs = collisionPairs();
   const int np = static_cast<int>(pairs.size());
 
-  // Start on the manoeuvre: feet at their t = 0 targets, joint rates giving the targets' velocities.
-  std::array<wbc::PointReference, kNumFeet> feet_body{};
-  manoeuvreFeet(s.manoeuvre, 0.0, feet_body);
-  std::array<Eigen::Vector3d, kNumFeet> feet_world{};
-  for (std::size_t f = 0; f < feet_world.size(); ++f) feet_world[f] = Rw * feet_body[f].position;
-  Robot::ConfigVector q = Robot::ConfigVector::Zero();
-  q.segment<4>(3) = Eigen::Quaterniond(Rw).coeffs();
-  for (int f = 0; f < kNumFeet; ++f) {
-    const double front = kSx[static_cast<std::size_t>(f)] > 0.0 ? 1.0 : 0.0;
-    q.segment<3>(7 + 3 * f) << 0.0, front > 0.0 ? 0.4 : -1.0, 1.2;  // knees bent, feet towards the middle
-  }
-  solveFeet(feet_world, q);
-  for (int j = 0; j < kNumJoints; ++j) {
-    const auto& b = desc.bodies[static_cast<std::size_t>(j + 1)];
-    if (q[7 + j] < b.position_lower || q[7 + j] > b.position_upper)
-      throw std::runtime_error(std::string("mc: the manoeuvre's start violates the limits of ") + b.joint_name);
-  }
+  // Start on the manoeuvre (feet on their targets, moving with them), then the seeded perturbation.
+  Robot::ConfigVector q;
+  Robot::TangentVector v;
+  manoeuvreState(s.manoeuvre, 0.0, q, v);
   std::mt19937_64 rng(deriveSeed(s.seed, 11));
   for (int j = 0; j < kNumJoints; ++j) {
     const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;  // [0, 1), platform-independent
     q[7 + j] += s.initial_joint_noise * (2.0 * u - 1.0);
   }
-  Robot::TangentVector v = Robot::TangentVector::Zero();
-  {
-    Robot::Data d;
-    Robot::updateKinematics(d, q, v);
-    Robot::computeFootKinematics(d);
-    for (int f = 0; f < kNumFeet; ++f) {
-      const auto uf = static_cast<std::size_t>(f);
-      const Eigen::Matrix3d J = d.foot_jacobian[uf].block<3, 3>(0, 6 + 3 * f);
-      v.segment<3>(6 + 3 * f) = J.partialPivLu().solve(Rw * feet_body[uf].velocity);
-    }
-  }
+  std::array<wbc::PointReference, kNumFeet> feet_body{};
 
   WorldSettings ws;
   ws.time_step = s.physics_step;

@@ -64,6 +64,10 @@ void manoeuvreFeet(const Manoeuvre& m, double t, std::array<wbc::PointReference,
 // The welded pose: the body upside down (rotated by pi about its x axis), its origin at the world origin.
 Eigen::Matrix3d weldedRotation();
 
+// The robot on the manoeuvre at time t: welded pose, feet on their targets (Gauss-Newton on the generated model),
+// joint rates that give the targets' velocities. Throws if that needs joint angles outside the limits.
+void manoeuvreState(const Manoeuvre& m, double t, Robot::ConfigVector& q, Robot::TangentVector& v);
+
 struct TrialSettings {
   CollisionMethod method = CollisionMethod::kNone;
   double alpha = 10.0;             // 1/s: CBF a1 = a2 = alpha; APF and RMP kp = 2 alpha (m/s^2), as the paper

@@ -14,7 +14,7 @@ export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 BENCH_BUILD ?= build-bench
 BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
 
-.PHONY: all deps configure build test bench demo debug-test clean help
+.PHONY: all deps configure build test bench demo debug-test clean help collision-sweep
 
 all: build
 
@@ -23,6 +23,7 @@ help:
 	@echo "make test        set up, build and run the whole test suite"
 	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
 	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/"
+	@echo "make collision-sweep  Mini Cheetah's high-speed self-collision sweep (paper Fig. 5/6) into out/collision-sweep/"
 	@echo "make clean       remove build folders"
 
 deps:
@@ -51,6 +52,11 @@ debug-test: deps
 
 demo: build
 	@scripts/demo.sh $(BUILD)
+
+# The paper's Mini Cheetah experiment (none, APF, CBF, RMP over alpha; about 2 minutes on 2 cores). Not in `make test`.
+collision-sweep: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target mc-sim
+	@$(BUILD)/sim_host/app/mc-sim collision-sweep --out out/collision-sweep
 
 clean:
 	rm -rf build build-bench build-debug

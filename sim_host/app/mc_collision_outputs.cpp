@@ -152,7 +152,8 @@ void writeSweepJson(const std::string& path, const CollisionSweep& sweep, const 
 
 void writeFig6Svg(const std::string& path, const CollisionSweep& sweep, const std::vector<TrialResult>& results) {
   PlotFigure fig;
-  fig.title = "Mini Cheetah high-speed self-collision (Fig. 6): 5 s, gains CBF alpha, APF/RMP Kp = 2 alpha";
+  fig.title = "Mini Cheetah high-speed self-collision (Fig. 6): " + number(sweep.trial.duration) +
+              " s per trial; dashed: none (no avoidance)";
   fig.x_label = "log10(alpha [1/s])   (Kp = 2 alpha)";
   PlotPanel collisions;
   collisions.y_label = "(a) collision instances";
@@ -212,7 +213,8 @@ void writeTopViewSvg(const std::string& path, const std::vector<const TrialResul
 
 void writeManoeuvreSvg(const std::string& path, const Manoeuvre& m) {
   PlotFigure fig;
-  fig.title = "The manoeuvre: desired feet, upright body frame, two cycles (period " + number(m.period) + " s)";
+  fig.title = "The manoeuvre: desired feet, upright body frame, two cycles of " + number(m.period) +
+              " s (x: FL over FR, HL over HR; y: HL over FL, HR over FR)";
   PlotPanel px{"x [m]", {}, {}, false};
   PlotPanel py{"y [m]", {}, {}, false};
   std::array<wbc::PointReference, kNumFeet> feet{};

@@ -10,7 +10,7 @@ target_compile_definitions(rmpwbc_pat_scenarios PRIVATE
                            RMPWBC_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/sim_host/config/pat.cfg")
 
 add_executable(pat-sim pat_sim_main.cpp)
-target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios)
+target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios rmpwbc::hil)
 
 # Mini Cheetah's high-speed self-collision experiment (welded upside down; none / APF / CBF / RMP) and mc-sim.
 add_library(rmpwbc_mc_scenarios STATIC mc_collision_scenario.cpp mc_collision_sweep.cpp mc_collision_outputs.cpp

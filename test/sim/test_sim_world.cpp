@@ -217,3 +217,41 @@ TEST(SimWorld, RobotDroppedOnGroundComesToRestOnItsFeet) {
 
 }  // namespace
 }  // namespace rmpwbc::sim
+
+namespace rmpwbc::sim {
+namespace {
+
+// WorldSettings::fixed_base: the base is a kinematic body, held exactly at its pose while the joints move under
+// torques and gravity (Mini Cheetah's welded experiment); without it the same torques move the base.
+TEST(SimWorld, FixedBaseStaysExactlyWhereItWasPut) {
+  std::mt19937_64 rng(23);
+  const World::ConfigVector q0 = randomConfiguration(rng);
+  for (bool fixed : {true, false}) {
+    WorldSettings settings;
+    settings.ground = false;
+    settings.fixed_base = fixed;
+    World world(test::kTestBiped, settings);
+    world.setState(q0, World::TangentVector::Zero());
+    World::ConfigVector q_start;
+    World::TangentVector v;
+    world.getState(q_start, v);
+    World::JointVector tau;
+    for (int k = 0; k < 400; ++k) {
+      for (int j = 0; j < tau.size(); ++j) tau[j] = 3.0 * std::sin(0.05 * k + j);
+      world.setJointTorques(tau);
+      world.step();
+    }
+    World::ConfigVector q;
+    world.getState(q, v);
+    EXPECT_GT((q.tail<6>() - q_start.tail<6>()).norm(), 1e-2) << "the joints move";
+    if (fixed) {
+      EXPECT_LT((q.head<7>() - q_start.head<7>()).norm(), 1e-14);  // ODE re-normalises the quaternion
+      EXPECT_EQ(v.head<6>().norm(), 0.0);
+    } else {
+      EXPECT_GT((q.head<3>() - q_start.head<3>()).norm(), 1e-2) << "free base falls";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace rmpwbc::sim

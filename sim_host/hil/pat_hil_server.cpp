@@ -145,6 +145,7 @@ HilResult runHilServer(const HilOptions& o) {
   auto sim = std::make_unique<PatSimulation>(Pat::kDescription, settings, std::move(actuation_owner));
   sim->reset(heldConfiguration(), Pat::TangentVector::Zero());
   sim->holdBase(true);
+  for (int id : o.absent_motors) actuation.setAbsent(id);
 
   std::string reply;
   if (!operatorCommand(o.operator_socket, "hold", o.connect_timeout, reply)) {
@@ -166,6 +167,7 @@ HilResult runHilServer(const HilOptions& o) {
   bool imu_on = true;
   bool mocap_on = true;
   bool stop_sent = false;
+  std::string step_sequence;  // the `step` command's number, until its outcome is known
   std::int64_t since_release = 0;
   const auto idle = std::chrono::microseconds(static_cast<std::int64_t>(o.connect_timeout * 1e6));
   auto next_wake = Clock::now();
@@ -185,12 +187,26 @@ HilResult runHilServer(const HilOptions& o) {
       break;
     }
     ++result.ticks;
+    if (!step_sequence.empty()) {
+      // The program took `step` on the tick that just ended: it must have accepted it.
+      std::string outcome;
+      app::operatorRequest(o.operator_socket, "result " + step_sequence, 2000, outcome);
+      if (outcome != "accepted") {
+        result.error = "pat-firmware did not accept `step`: " + outcome;
+        break;
+      }
+      step_sequence.clear();
+      result.stepped = true;
+      // From now on a stop of the program's own (a fault, a signal) is read back from the bus.
+      actuation.watch();
+    }
     if (!released && static_cast<std::int64_t>(result.ticks) > hold_ticks) {
       // The operator sets the robot down and commands `step`: from here the run is an in-process run's.
       if (!operatorCommand(o.operator_socket, "step", 2.0, reply)) {
         result.error = "pat-firmware did not take `step` (" + reply + ")";
         break;
       }
+      step_sequence = reply.substr(7);  // "queued <n>"
       sim->reset(standingConfiguration({}), Pat::TangentVector::Zero());
       if (o.push_force != 0.0 && o.push_duration > 0.0) {
         const double a = o.push_direction_deg * std::numbers::pi / 180.0;
@@ -235,10 +251,11 @@ HilResult runHilServer(const HilOptions& o) {
       if (n > 0) imu.write(bytes.data(), n);
     }
     if (mocap_on) mocap.send(sim->mocapSample(), t_ns);
-    actuation.sendReplies();
+    actuation.sendReplies(o.lockstep);
 
     if (released && since_release == run_ticks && !stop_sent) {
       app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);
+      if (result.final_status.find("state: STEP") != std::string::npos) actuation.watch();  // the operator's stop
       operatorCommand(o.operator_socket, "stop", 2.0, reply);
       stop_sent = true;
       result.completed = true;
@@ -247,6 +264,12 @@ HilResult runHilServer(const HilOptions& o) {
   }
   if (result.final_status.empty()) app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);
   result.frames = actuation.framesTaken();
+  const auto& bus = actuation.account();
+  result.damping_commands = bus.damping_commands;
+  result.zero_torque_commands = bus.zero_torque_commands;
+  result.other_commands = bus.other_commands;
+  result.commands_after_exit = bus.commands_after_exit;
+  for (std::size_t j = 0; j < result.exits.size(); ++j) result.exits[j] = bus.exits[j];
   result.simulated_time = released ? std::min(sim->time(), o.duration) : 0.0;
   result.fallen = sim->fall().fallen() && sim->fall().fallTime() <= o.duration;
   result.fall_time = sim->fall().fallTime();
@@ -271,6 +294,9 @@ HilResult runHilServer(const HilOptions& o) {
     j.set("ticks", static_cast<long long>(result.ticks));
     j.set("frames", static_cast<long long>(result.frames));
     j.set("firmware_status", result.final_status);
+    j.set("stepped", result.stepped);
+    j.set("damping_commands", static_cast<long long>(result.damping_commands));
+    j.set("commands_after_exit", static_cast<long long>(result.commands_after_exit));
     j.write((std::filesystem::path(o.out) / "hil.json").string());
   }
   return result;

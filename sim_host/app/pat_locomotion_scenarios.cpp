@@ -133,6 +133,7 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
     // A stopped or fallen robot teaches nothing more after half a second.
     const bool over = s.fall().fallen() || r.safety_stop;
     const double since = s.fall().fallen() ? s.fall().fallTime() : r.safety_time;
+    if (o.on_branch && s.tick() == o.branch_tick && !o.on_branch(*sim)) return false;
     return !(over && s.time() > since + 0.5);
   });
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -8,11 +8,13 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "firmware/control/locomotion_config.hpp"
+#include "sim_host/app/pat_stepping_setup.hpp"
 #include "sim_host/simulation/run_recorder.hpp"
 
 namespace rmpwbc::sim {
@@ -35,6 +37,11 @@ struct LocomotionScenarioOptions {
   double push_start = 2.14;                   // s; 2.14 s lies in a right swing (left foot in stance) with pat.cfg
   double push_duration = 0.02;                // s (paper: 20 ms)
   PushStrategy strategy = PushStrategy::kProposed;
+  // Branching (pat_push_sweep_branching.hpp): if set, called once, at the end of the per-tick work that follows
+  // control tick number `branch_tick` (the simulation then stands at branch_tick * control_period), with the
+  // simulation, so that the caller can save the run there (fork) and add a push. Returning false ends the run.
+  std::int64_t branch_tick = -1;
+  std::function<bool(PatSimulation&)> on_branch;
 };
 
 struct Touchdown {

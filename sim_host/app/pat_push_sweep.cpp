@@ -286,7 +286,7 @@ bool sameOutcome(const PushTrialResult& a, const PushTrialResult& b) {
          a.max_penetration == b.max_penetration;
 }
 
-PushTrialResult runPushTrial(const PushSweepPlan& plan, const PushTrial& trial) {
+LocomotionScenarioOptions pushTrialOptions(const PushSweepPlan& plan, const PushTrial& trial) {
   LocomotionScenarioOptions o;
   o.scenario = "push";
   o.duration = trial.push_time + plan.sweep.evaluation_window;
@@ -299,7 +299,10 @@ PushTrialResult runPushTrial(const PushSweepPlan& plan, const PushTrial& trial) 
   o.push_start = trial.push_time;
   o.push_duration = plan.sweep.push_duration;
   o.strategy = trial.strategy;
-  const LocomotionScenarioResult r = runLocomotionScenario(o);
+  return o;
+}
+
+PushTrialResult pushTrialResult(const PushTrial& trial, const LocomotionScenarioResult& r) {
   PushTrialResult out;
   out.trial = trial;
   out.success = r.success();
@@ -311,6 +314,10 @@ PushTrialResult runPushTrial(const PushSweepPlan& plan, const PushTrial& trial) 
   out.max_penetration = r.max_penetration;
   out.wall_time = r.wall_time;
   return out;
+}
+
+PushTrialResult runPushTrial(const PushSweepPlan& plan, const PushTrial& trial) {
+  return pushTrialResult(trial, runLocomotionScenario(pushTrialOptions(plan, trial)));
 }
 
 std::vector<PushTrialResult> runPushSweep(const PushSweepPlan& plan, int threads, const PushSweepProgress& progress) {

@@ -108,6 +108,9 @@ struct PushTrialResult {
 // Everything but the wall time.
 [[nodiscard]] bool sameOutcome(const PushTrialResult& a, const PushTrialResult& b);
 
+// One trial is one push scenario run: its options, and its result from the scenario's.
+LocomotionScenarioOptions pushTrialOptions(const PushSweepPlan& plan, const PushTrial& trial);
+PushTrialResult pushTrialResult(const PushTrial& trial, const LocomotionScenarioResult& result);
 PushTrialResult runPushTrial(const PushSweepPlan& plan, const PushTrial& trial);
 
 // Called after every finished trial, one call at a time, with the number of trials done so far.

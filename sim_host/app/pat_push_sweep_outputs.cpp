@@ -105,18 +105,26 @@ std::string strategyColor(PushStrategy s) {
 
 }  // namespace
 
+const char* pushSweepCsvHeader() {
+  return "strategy,force_n,direction_deg,instant,push_time_s,seed,success,fallen,fall_time_s,safety_stop,"
+         "collisions,crossing_steps,max_penetration_m";
+}
+
+std::string pushSweepCsvRow(const PushTrialResult& r) {
+  const PushTrial& t = r.trial;
+  std::ostringstream out;
+  out << toString(t.strategy) << ',' << number(t.force) << ',' << number(t.direction_deg) << ','
+      << toString(t.instant) << ',' << number(t.push_time) << ',' << t.seed << ',' << (r.success ? 1 : 0) << ','
+      << (r.fallen ? 1 : 0) << ',' << number(r.fall_time) << ',' << (r.safety_stop ? 1 : 0) << ',' << r.collisions
+      << ',' << r.crossing_steps << ',' << number(r.max_penetration);
+  return out.str();
+}
+
 void writePushSweepCsv(const std::vector<PushTrialResult>& results, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot open '" + path + "' for writing");
-  out << "strategy,force_n,direction_deg,instant,push_time_s,seed,success,fallen,fall_time_s,safety_stop,"
-         "collisions,crossing_steps,max_penetration_m\n";
-  for (const PushTrialResult& r : results) {
-    const PushTrial& t = r.trial;
-    out << toString(t.strategy) << ',' << number(t.force) << ',' << number(t.direction_deg) << ','
-        << toString(t.instant) << ',' << number(t.push_time) << ',' << t.seed << ',' << (r.success ? 1 : 0) << ','
-        << (r.fallen ? 1 : 0) << ',' << number(r.fall_time) << ',' << (r.safety_stop ? 1 : 0) << ','
-        << r.collisions << ',' << r.crossing_steps << ',' << number(r.max_penetration) << '\n';
-  }
+  out << pushSweepCsvHeader() << '\n';
+  for (const PushTrialResult& r : results) out << pushSweepCsvRow(r) << '\n';
   if (!out) throw std::runtime_error("error while writing '" + path + "'");
 }
 

@@ -16,6 +16,10 @@ struct PushSweepRunInfo {
   double wall_time = 0.0;  // s
 };
 
+// One row of sweep.csv (no newline) and its header: the outcome of one trial, exactly as the file holds it.
+const char* pushSweepCsvHeader();
+std::string pushSweepCsvRow(const PushTrialResult& result);
+
 // Each throws std::runtime_error naming the path when it cannot write.
 void writePushSweepCsv(const std::vector<PushTrialResult>& results, const std::string& path);
 void writePushSweepJson(const PushSweepPlan& plan, const PushSweepSummary& summary, const PushSweepRunInfo& info,

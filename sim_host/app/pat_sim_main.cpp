@@ -12,6 +12,7 @@
 
 #include "sim_host/app/pat_locomotion_scenarios.hpp"
 #include "sim_host/app/pat_push_sweep.hpp"
+#include "sim_host/app/pat_push_sweep_command.hpp"
 #include "sim_host/app/pat_push_sweep_outputs.hpp"
 #include "sim_host/app/pat_scenarios.hpp"
 #include "sim_host/app/progress_line.hpp"
@@ -51,7 +52,7 @@ constexpr const char* kUsage =
     "                        before the right/left swing, T2/T4 middle of the right/left swing (default all four)\n"
     "  --strategies <list>   of baseline,proposed,no-avoidance (default baseline,proposed)\n"
     "  --seeds <n>           seeds 1..n per push (default 1); seed k is pat-sim push --seed k\n"
-    "  --threads <n>         worker threads (default: the hardware's thread count)\n"
+    "  --threads <n>         worker processes (threads with --no-branch; default: the hardware's thread count)\n"
     "  --out <folder>        where sweep.csv, sweep.json, sweep.svg go (default out/sweep)\n"
     "  --config <file>       controller configuration (default: the source tree's sim_host/config/pat.cfg)\n"
     "  --true-state          feed the controller the simulator's true state\n"
@@ -66,7 +67,10 @@ constexpr const char* kUsage =
 
 unsigned defaultThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
 
-void printUsage() { std::fputs(kUsage, stdout); }
+void printUsage() {
+  std::fputs(kUsage, stdout);
+  std::fputs(rmpwbc::sim::pushSweepRunUsage(), stdout);
+}
 
 double parseNumber(const std::string& flag, const char* text) {
   char* end = nullptr;
@@ -79,6 +83,7 @@ double parseNumber(const std::string& flag, const char* text) {
 int runSweep(int argc, char** argv) {
   using namespace rmpwbc::sim;
   PushSweep sweep;
+  PushSweepRunOptions run_options;
   std::string out = "out/sweep";
   int threads = static_cast<int>(std::min(defaultThreads(), 1024u));
   try {
@@ -110,6 +115,7 @@ int runSweep(int argc, char** argv) {
         sweep.config_path = value();
       } else if (a == "--true-state") {
         sweep.true_state = true;
+      } else if (parsePushSweepRunFlag(a, value, run_options)) {
       } else {
         fail("sweep: unknown flag or argument '" + a + "'");
       }
@@ -137,22 +143,7 @@ int runSweep(int argc, char** argv) {
   }
   std::printf("\n");
   std::fflush(stdout);
-  try {
-    const auto start = std::chrono::steady_clock::now();
-    ProgressLine progress(stderr, "sweep");
-    const std::vector<PushTrialResult> results =
-        runPushSweep(plan, threads, [&](std::size_t done, std::size_t total) { progress.update(done, total); });
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const PushSweepSummary summary = summarizePushSweep(plan, results);
-    writePushSweepOutputs(plan, results, summary, PushSweepRunInfo{threads, wall}, out);
-    std::printf("\n%s\n", formatPushSweepTable(plan, summary).c_str());
-    std::printf("%zu trials in %s wall on %d thread%s; wrote %s/sweep.{csv,json,svg,cfg}\n", results.size(),
-                ProgressLine::formatDuration(wall).c_str(), threads, threads == 1 ? "" : "s", out.c_str());
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "\npat-sim: %s\n", e.what());
-    return 2;
-  }
+  return executePushSweep(plan, run_options, threads, out);
 }
 
 }  // namespace
@@ -161,6 +152,7 @@ int main(int argc, char** argv) {
   using namespace rmpwbc::sim;
   if (argc < 2) fail("no scenario given");
   if (std::string(argv[1]) == "sweep") return runSweep(argc, argv);
+  if (std::string(argv[1]) == "sweep-merge") return runPushSweepMerge(argc, argv);
   std::string scenario;
   std::string out;
   StandScenarioOptions o;

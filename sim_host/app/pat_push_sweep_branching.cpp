@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -175,6 +176,7 @@ void runGroupInWorker(const PushSweepPlan& plan, const std::vector<std::size_t>&
         return false;
       }
       if (pid == 0) {
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed sweep leaves no trial running
         const PushTrial& t = plan.trials[index];
         const double a = t.direction_deg * std::numbers::pi / 180.0;
         sim.addBasePush(BasePush{t.force * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), t.push_time,
@@ -392,6 +394,7 @@ BranchedSweepRun runBranchedPushSweep(const PushSweepPlan& plan, const BranchedS
   for (int w = 0; w < workers; ++w) {
     const pid_t pid = ::fork();
     if (pid == 0) {
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed sweep leaves no worker running
       ::close(pipe_fds[0]);
       ::close(file_fd);
       for (;;) {

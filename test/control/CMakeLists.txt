@@ -26,3 +26,7 @@ if(RMPWBC_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RMPWBC_SANITI
 else()
   message(STATUS "TickInstructionBudget not registered (needs valgrind and a portable Release build)")
 endif()
+# The sweep at scale: trials branched from a saved lead-in equal trials run from the start (row for row), a killed
+# sweep resumes to the same result, shards merge into the one-machine result.
+rmpwbc_add_test(test_push_sweep_branching SOURCES test_push_sweep_branching.cpp LIBS rmpwbc::pat_scenarios
+                LABELS control)

@@ -30,3 +30,8 @@ endif()
 # sweep resumes to the same result, shards merge into the one-machine result.
 rmpwbc_add_test(test_push_sweep_branching SOURCES test_push_sweep_branching.cpp LIBS rmpwbc::pat_scenarios
                 LABELS control)
+# The cluster path: a 3-shard Slurm job array plus merge on a single-node Slurm started on localhost by the script
+# (munged, slurmctld, slurmd by hand); the merged sweep.csv must equal the one-machine one. Skipped (exit 77, with
+# the reason) only when the Slurm packages cannot be installed.
+add_test(NAME SlurmPushSweep COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm/test-local-slurm.sh $<TARGET_FILE:pat-sim>)
+set_tests_properties(SlurmPushSweep PROPERTIES LABELS "control;slurm" SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -2,7 +2,8 @@
 # pat_push_sweep*: the paper's push-recovery sweep (many push scenarios on worker threads, or branched from saved
 # lead-ins in worker processes, resumable and in shards) and its outputs.
 add_library(rmpwbc_pat_scenarios STATIC pat_scenarios.cpp pat_locomotion_scenarios.cpp pat_push_sweep.cpp
-            pat_push_sweep_branching.cpp pat_push_sweep_command.cpp pat_push_sweep_outputs.cpp progress_line.cpp)
+            pat_push_sweep_branching.cpp pat_push_sweep_command.cpp pat_push_sweep_figures.cpp
+            pat_push_sweep_outputs.cpp progress_line.cpp)
 add_library(rmpwbc::pat_scenarios ALIAS rmpwbc_pat_scenarios)
 target_link_libraries(rmpwbc_pat_scenarios PUBLIC rmpwbc::sim rmpwbc::sim_stand rmpwbc::sim_plot rmpwbc::model_pat
                       rmpwbc::locomotion_config Threads::Threads)

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim_host/app/pat_push_sweep_figures.hpp"
 #include "sim_host/app/pat_push_sweep_outputs.hpp"
 #include "sim_host/app/progress_line.hpp"
 
@@ -18,6 +19,7 @@ void printTableAndOutputs(const PushSweepPlan& plan, const std::vector<PushTrial
   const PushSweepSummary summary = summarizePushSweep(plan, results);
   writePushSweepOutputs(plan, results, summary, info, out);
   std::printf("\n%s\n", formatPushSweepTable(plan, summary).c_str());
+  std::printf("%s\n", formatMatchedDifficulty(matchedDifficulty(plan, results)).c_str());
 }
 
 }  // namespace

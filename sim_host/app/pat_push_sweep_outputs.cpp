@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim_host/app/pat_push_sweep_figures.hpp"
 #include "sim_host/plot/svg_plot.hpp"
 
 namespace rmpwbc::sim {
@@ -220,6 +221,16 @@ void writePushSweepOutputs(const PushSweepPlan& plan, const std::vector<PushTria
   writePushSweepCsv(results, (base / "sweep.csv").string());
   writePushSweepJson(plan, summary, info, (base / "sweep.json").string());
   writePushSweepSvg(plan, summary, (base / "sweep.svg").string());
+  // Fig. 4(c): one polar plot per instant; the paper comparisons as text.
+  for (PushInstant instant : plan.sweep.instants) {
+    writePushSweepPolarSvg(plan, results, instant, (base / ("sweep_polar_" + std::string(toString(instant)) + ".svg")).string());
+  }
+  {
+    std::ofstream text((base / "sweep_vs_paper.md").string());
+    text << formatPaperComparison(plan, summary) << "\n```\n"
+         << formatMatchedDifficulty(matchedDifficulty(plan, results)) << "```\n";
+    if (!text) throw std::runtime_error("cannot write " + (base / "sweep_vs_paper.md").string());
+  }
   // The configuration exactly as the trials read it: the source tree's file may have moved on since.
   const std::string config_copy = (base / "sweep.cfg").string();
   std::ofstream out(config_copy, std::ios::binary);

@@ -25,7 +25,8 @@ void writePushSweepCsv(const std::vector<PushTrialResult>& results, const std::s
 void writePushSweepJson(const PushSweepPlan& plan, const PushSweepSummary& summary, const PushSweepRunInfo& info,
                         const std::string& path);
 void writePushSweepSvg(const PushSweepPlan& plan, const PushSweepSummary& summary, const std::string& path);
-// Creates `folder` and writes sweep.csv, sweep.json, sweep.svg and sweep.cfg (the configuration used) into it.
+// Creates `folder` and writes sweep.csv, sweep.json, sweep.svg, sweep.cfg (the configuration used),
+// sweep_polar_<instant>.svg (Fig. 4(c)) and sweep_vs_paper.md (Table I beside the paper's, matched difficulty).
 void writePushSweepOutputs(const PushSweepPlan& plan, const std::vector<PushTrialResult>& results,
                            const PushSweepSummary& summary, const PushSweepRunInfo& info, const std::string& folder);
 

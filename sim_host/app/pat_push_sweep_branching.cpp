@@ -179,8 +179,8 @@ void runGroupInWorker(const PushSweepPlan& plan, const std::vector<std::size_t>&
         ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed sweep leaves no trial running
         const PushTrial& t = plan.trials[index];
         const double a = t.direction_deg * std::numbers::pi / 180.0;
-        sim.addBasePush(BasePush{t.force * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), t.push_time,
-                                 plan.sweep.push_duration});
+        sim.addBasePush(
+            BasePush{t.force * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), t.push_time, plan.sweep.push_duration});
         child_trial = index;
         return true;  // the child goes on with the run as this trial
       }
@@ -211,13 +211,14 @@ void runGroupInWorker(const PushSweepPlan& plan, const std::vector<std::size_t>&
       // The lead-in ended (fell or stopped) before any push: every trial of the group ends exactly so, as the
       // unbranched run would, whose push had not started yet.
       for (std::size_t index : trials) {
-        writeAll(results_fd, std::to_string(index) + "," + pushSweepCsvRow(pushTrialResult(plan.trials[index], r)) +
-                                 "\n");
+        writeAll(results_fd,
+                 std::to_string(index) + "," + pushSweepCsvRow(pushTrialResult(plan.trials[index], r)) + "\n");
       }
     }
   } catch (const std::exception& e) {
-    writeAll(results_fd, "!" + std::string(child_trial ? "trial " + std::to_string(*child_trial) : "lead-in of trial " +
-                                                                        std::to_string(trials.front())) +
+    writeAll(results_fd, "!" +
+                             std::string(child_trial ? "trial " + std::to_string(*child_trial)
+                                                     : "lead-in of trial " + std::to_string(trials.front())) +
                              ": " + e.what() + "\n");
     if (child_trial) ::_exit(1);
   }
@@ -324,8 +325,8 @@ void readPushSweepTrials(const PushSweepPlan& plan, const PushSweepShard& shard,
     ++line_number;
     if (in.eof()) break;  // no newline: a line torn by a kill, dropped (its trial runs again)
     const auto parsed = parseTrialLine(plan, line);
-    if (!parsed || group_of[parsed->first] % static_cast<std::size_t>(shard.count) !=
-                       static_cast<std::size_t>(shard.index)) {
+    if (!parsed ||
+        group_of[parsed->first] % static_cast<std::size_t>(shard.count) != static_cast<std::size_t>(shard.index)) {
       throw std::runtime_error(path + ":" + std::to_string(line_number) + ": not a trial of this shard: '" + line +
                                "'");
     }
@@ -378,8 +379,8 @@ BranchedSweepRun runBranchedPushSweep(const PushSweepPlan& plan, const BranchedS
     throw std::runtime_error("pipe failed");
   }
   // The next group to take, shared by the worker processes.
-  void* shared = ::mmap(nullptr, sizeof(std::atomic<std::size_t>), PROT_READ | PROT_WRITE,
-                        MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  void* shared =
+      ::mmap(nullptr, sizeof(std::atomic<std::size_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
   if (shared == MAP_FAILED) {
     ::close(file_fd);
     ::close(pipe_fds[0]);
@@ -449,8 +450,9 @@ BranchedSweepRun runBranchedPushSweep(const PushSweepPlan& plan, const BranchedS
     }
   }
   ::munmap(shared, sizeof(std::atomic<std::size_t>));
-  if (!failure.empty()) throw std::runtime_error("sweep stopped: " + failure + " (finished trials kept in " +
-                                                 trials_path + "; run the same command again to continue)");
+  if (!failure.empty())
+    throw std::runtime_error("sweep stopped: " + failure + " (finished trials kept in " + trials_path +
+                             "; run the same command again to continue)");
   return run;
 }
 
@@ -536,8 +538,7 @@ std::vector<PushTrialResult> mergePushSweepShards(const std::vector<std::string>
   }
   for (std::size_t s = 0; s < seen.size(); ++s) {
     if (!seen[s]) {
-      throw std::runtime_error("merge: shard " + std::to_string(s) + "/" + std::to_string(seen.size()) +
-                               " is missing");
+      throw std::runtime_error("merge: shard " + std::to_string(s) + "/" + std::to_string(seen.size()) + " is missing");
     }
   }
   std::vector<PushTrialResult> results;

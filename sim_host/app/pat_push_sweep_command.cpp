@@ -125,8 +125,8 @@ int runPushSweepMerge(int argc, char** argv) {
     const std::vector<PushTrialResult> results = mergePushSweepShards(folders, plan);
     std::filesystem::create_directories(out);
     printTableAndOutputs(plan, results, PushSweepRunInfo{0, 0.0}, out);
-    std::printf("merged %zu shards, %zu trials; wrote %s/sweep.{csv,json,svg,cfg}\n", folders.size(),
-                results.size(), out.c_str());
+    std::printf("merged %zu shards, %zu trials; wrote %s/sweep.{csv,json,svg,cfg}\n", folders.size(), results.size(),
+                out.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pat-sim: %s\n", e.what());

@@ -27,9 +27,12 @@ std::string newtons(double v) {
 
 const char* color(PushStrategy s) {
   switch (s) {
-    case PushStrategy::kBaseline: return "#d62728";
-    case PushStrategy::kProposed: return "#2ca02c";
-    case PushStrategy::kNoAvoidance: return "#9467bd";
+    case PushStrategy::kBaseline:
+      return "#d62728";
+    case PushStrategy::kProposed:
+      return "#2ca02c";
+    case PushStrategy::kNoAvoidance:
+      return "#9467bd";
   }
   return "#000000";
 }
@@ -45,8 +48,8 @@ std::vector<PairedPush> pairedPushes(const std::vector<PushTrialResult>& results
   for (const PushTrialResult& r : results) {
     const PushTrial& t = r.trial;
     if (instant && t.instant != *instant) continue;
-    auto [it, added] = by_push.try_emplace(std::make_tuple(t.force, t.direction_deg, static_cast<int>(t.instant), t.seed),
-                                           std::make_pair(-1, -1));
+    auto [it, added] = by_push.try_emplace(
+        std::make_tuple(t.force, t.direction_deg, static_cast<int>(t.instant), t.seed), std::make_pair(-1, -1));
     if (t.strategy == PushStrategy::kBaseline) it->second.first = r.success ? 1 : 0;
     if (t.strategy == PushStrategy::kProposed) it->second.second = r.success ? 1 : 0;
   }
@@ -70,8 +73,8 @@ const std::vector<PaperTableRow>& paperTableI() {
   return rows;
 }
 
-void writePushSweepPolarSvg(const PushSweepPlan& plan, const std::vector<PushTrialResult>& results,
-                            PushInstant instant, const std::string& path) {
+void writePushSweepPolarSvg(const PushSweepPlan& plan, const std::vector<PushTrialResult>& results, PushInstant instant,
+                            const std::string& path) {
   const PushSweep& sweep = plan.sweep;
   const double max_force = *std::max_element(sweep.forces.begin(), sweep.forces.end());
   const double radius = 150.0, margin = 45.0, title_height = 50.0;
@@ -82,10 +85,11 @@ void writePushSweepPolarSvg(const PushSweepPlan& plan, const std::vector<PushTri
   svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   svg << "<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\">Pat push recovery, "
-      << toString(instant) << " (" << describePushInstant(instant, plan.gait)
-      << "): recovered pushes (angle = direction, 0 deg = forward; radius = force)</text>\n";
-  svg << "<text x=\"" << width / 2 << "\" y=\"38\" text-anchor=\"middle\" fill=\"#555\">disc area = fraction of "
-      << sweep.seeds << (sweep.seeds == 1 ? " seed" : " seeds") << " recovered; failed pushes not drawn</text>\n";
+      << toString(instant) << " (" << describePushInstant(instant, plan.gait) << "): recovered pushes</text>\n";
+  svg << "<text x=\"" << width / 2
+      << "\" y=\"38\" text-anchor=\"middle\" fill=\"#555\">angle = push direction (0 = forward, 90 = left), "
+      << "radius = force; disc area = fraction of " << sweep.seeds << (sweep.seeds == 1 ? " seed" : " seeds")
+      << " recovered; failed pushes not drawn</text>\n";
   // (direction, force) -> successes per strategy.
   std::map<std::pair<double, double>, std::vector<int>> wins;
   for (const PushTrialResult& r : results) {
@@ -107,12 +111,12 @@ void writePushSweepPolarSvg(const PushSweepPlan& plan, const std::vector<PushTri
       }
     }
     svg << "<text x=\"" << cx << "\" y=\"" << cy - radius - 22 << "\" text-anchor=\"middle\" font-size=\"14\" fill=\""
-        << color(sweep.strategies[s]) << "\">" << toString(sweep.strategies[s]) << ": " << recovered << " of "
-        << total << " recovered</text>\n";
+        << color(sweep.strategies[s]) << "\">" << toString(sweep.strategies[s]) << ": " << recovered << " of " << total
+        << " recovered</text>\n";
     for (int k = 1; k <= 4; ++k) {
       const double rr = radius * k / 4.0;
       svg << "<circle cx=\"" << cx << "\" cy=\"" << cy << "\" r=\"" << rr
-          << "\" fill=\"none\" stroke=\"#ccc\"/>\n<text x=\"" << cx + 3 << "\" y=\"" << cy - rr - 2
+          << "\" fill=\"none\" stroke=\"#ccc\"/>\n<text x=\"" << cx + rr * 0.924 + 2 << "\" y=\"" << cy - rr * 0.383 - 2
           << "\" fill=\"#777\" font-size=\"10\">" << newtons(max_force * k / 4.0) << "</text>\n";
     }
     for (int a = 0; a < 360; a += 45) {
@@ -196,8 +200,8 @@ std::string formatMatchedDifficulty(const std::vector<MatchedDifficultyRow>& row
   o << "instant   window [N]   pushes   baseline SR (paper)   proposed SR   improvement (paper)\n";
   for (const MatchedDifficultyRow& r : rows) {
     char line[200];
-    std::snprintf(line, sizeof line, "%-7s %5.0f-%-5.0f %8d %10s (%6s)%s %13s %12s (%s)\n", r.label.c_str(), r.force_low,
-                  r.force_high, r.pushes, pct(r.baseline_rate).c_str(), pct(r.paper_baseline_rate).c_str(),
+    std::snprintf(line, sizeof line, "%-7s %5.0f-%-5.0f %8d %10s (%6s)%s %13s %12s (%s)\n", r.label.c_str(),
+                  r.force_low, r.force_high, r.pushes, pct(r.baseline_rate).c_str(), pct(r.paper_baseline_rate).c_str(),
                   r.reached ? " " : "*", pct(r.proposed_rate).c_str(),
                   r.improvement ? pct(*r.improvement).c_str() : "-", pct(r.paper_improvement).c_str());
     o << line;
@@ -223,9 +227,9 @@ std::string formatPaperComparison(const PushSweepPlan& plan, const PushSweepSumm
     const auto paper = std::find_if(paperTableI().begin(), paperTableI().end(),
                                     [&](const PaperTableRow& r) { return r.instant == sweep.instants[i]; });
     o << "| " << g.label << " | " << opt(g.eta_b_given_p) << " (" << pct(paper->eta_b_given_p) << ") | "
-      << opt(g.eta_p_given_b) << " (" << pct(paper->eta_p_given_b) << ") | " << rate(g, PushStrategy::kBaseline)
-      << " (" << pct(paper->baseline_rate) << ") | " << rate(g, PushStrategy::kProposed) << " ("
-      << pct(paper->proposed_rate) << ") | " << opt(g.improvement) << " (" << pct(paper->improvement) << ") |\n";
+      << opt(g.eta_p_given_b) << " (" << pct(paper->eta_p_given_b) << ") | " << rate(g, PushStrategy::kBaseline) << " ("
+      << pct(paper->baseline_rate) << ") | " << rate(g, PushStrategy::kProposed) << " (" << pct(paper->proposed_rate)
+      << ") | " << opt(g.improvement) << " (" << pct(paper->improvement) << ") |\n";
   }
   return o.str();
 }

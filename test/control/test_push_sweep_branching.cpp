@@ -61,7 +61,6 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-
 // The branched results travel as their CSV rows (the pipe from the trial process and trials.csv carry the row
 // text), so the row is what must be equal; sweep.csv holds nothing else.
 void expectBranchedRowsEqualUnbranched(const PushSweepPlan* plan_, const std::vector<PushTrialResult>* branched_,
@@ -121,7 +120,8 @@ void expectKilledSweepContinuesToTheSameResult(const PushSweepPlan* plan_, const
   o.jobs = 1;
   o.folder = folder.string();
   std::size_t last_total = 0;
-  const BranchedSweepRun run = runBranchedPushSweep(*plan_, o, [&](std::size_t, std::size_t total) { last_total = total; });
+  const BranchedSweepRun run =
+      runBranchedPushSweep(*plan_, o, [&](std::size_t, std::size_t total) { last_total = total; });
   EXPECT_EQ(run.resumed, 3u);
   EXPECT_EQ(last_total, plan_->trials.size() - 3);
   ASSERT_TRUE(run.complete());
@@ -163,7 +163,7 @@ void expectFoldersOfAnotherSweepRefused(const PushSweepPlan* plan_, const std::s
 }
 
 void expectShardsMergeIntoTheOneMachineResult(const PushSweepPlan* plan_,
-                                               const std::vector<PushTrialResult>* unbranched_) {
+                                              const std::vector<PushTrialResult>* unbranched_) {
   const fs::path root = scratch("shards");
   std::vector<std::string> folders;
   std::size_t trials = 0;
@@ -233,7 +233,8 @@ TEST(PushSweepShard, ParsesIOverNAndRejectsEverythingElse) {
   const PushSweepShard s = parsePushSweepShard("--shard", "2/5");
   EXPECT_EQ(s.index, 2);
   EXPECT_EQ(s.count, 5);
-  for (const char* bad : {"", "1", "5/5", "-1/3", "1/0", "a/3", "1/3/4", "1 /3", "1/100001", "99999999999999999999/3"}) {
+  for (const char* bad :
+       {"", "1", "5/5", "-1/3", "1/0", "a/3", "1/3/4", "1 /3", "1/100001", "99999999999999999999/3"}) {
     EXPECT_THROW(parsePushSweepShard("--shard", bad), std::invalid_argument) << bad;
   }
 }

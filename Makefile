@@ -14,7 +14,7 @@ export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 BENCH_BUILD ?= build-bench
 BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
 
-.PHONY: all deps configure build test bench demo debug-test clean help
+.PHONY: all deps configure build test bench demo debug-test clean help sweep
 
 all: build
 
@@ -23,6 +23,7 @@ help:
 	@echo "make test        set up, build and run the whole test suite"
 	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
 	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/"
+	@echo "make sweep       the paper's push-recovery experiment at its size (10,000 trials) into out/sweep-paper/"
 	@echo "make clean       remove build folders"
 
 deps:
@@ -48,6 +49,14 @@ debug-test: deps
 	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)
 	@cd build-debug && ctest --output-on-failure -j $(JOBS)
+
+# The paper's push experiment at its size: 10 forces x 25 directions x 4 instants x 2 strategies x 5 seeds =
+# 10,000 trials, branched from saved lead-ins; a killed run continues where it stopped (same command).
+SWEEP_GRID ?= --forces 10:100:10 --directions 0:345.6:14.4 --seeds 5
+SWEEP_OUT ?= out/sweep-paper
+sweep: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target pat-sim
+	@$(BUILD)/sim_host/app/pat-sim sweep $(SWEEP_GRID) --out $(SWEEP_OUT)
 
 demo: build
 	@scripts/demo.sh $(BUILD)

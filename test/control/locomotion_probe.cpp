@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   }
   bool commanded = false;
   const int every = std::getenv("EVERY") ? std::atoi(std::getenv("EVERY")) : 25;
-  double max_dz = 0.0, max_yaw = 0.0, max_td = 0.0;
+  double max_dz = 0.0, max_yaw = 0.0, max_td = 0.0, max_xy = 0.0, max_tilt = 0.0;
   int touchdowns = 0;
   std::array<bool, 2> was_contact{true, true};
   sim->run(*controller, static_cast<std::int64_t>(duration / 0.002), [&](const auto& s, const auto&) {
@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
     const auto& st = controller->status();
     if (s.time() > 0.5) {
       max_dz = std::max(max_dz, std::abs(s.q()[2] - config.body_height));
+      max_xy = std::max(max_xy, std::hypot(s.q()[0], s.q()[1]));
+      max_tilt = std::max(max_tilt, std::hypot(controller->stateEstimate().roll, controller->stateEstimate().pitch));
       max_yaw = std::max(max_yaw, std::abs(rmpwbc::sim::trueYaw(s)));
     }
     for (int f = 0; f < 2; ++f) {
@@ -94,8 +96,9 @@ int main(int argc, char** argv) {
     std::printf("collision t=%.3f..%.3f %s (%d) vs %s (%d) depth %.4f m\n", ev.time, ev.end_time, ev.name_a,
                 ev.capsule_a, ev.name_b, ev.capsule_b, ev.max_penetration);
   }
-  std::printf("end t=%.3f z=%.3f collisions=%d touchdowns=%d max|dz|=%.3f max|yaw|=%.3f max_td_err=%.3f\n",
+  std::printf("end t=%.3f z=%.3f collisions=%d touchdowns=%d max|dz|=%.3f max|yaw|=%.3f max_td_err=%.3f "
+              "max|xy|=%.3f max_tilt=%.3f\n",
               sim->time(), sim->q()[2], static_cast<int>(sim->selfCollisions().eventCount()), touchdowns, max_dz,
-              max_yaw, max_td);
+              max_yaw, max_td, max_xy, max_tilt);
   return 0;
 }

@@ -23,11 +23,7 @@ using PatController = control::BipedLocomotionController<Pat>;
 // Initial joint posture: hip abduction (rad, left leg; the right mirrors it), knee (rad). The hip flexion is
 // solved so the feet sit under the CoM: a point-foot stance has no ankle to hold the CoM anywhere else.
 struct StandingPosture {
-  // Narrow stance (feet 0.16 m apart, 0.08 m either side of the CoM). The first swing starts from rest with the CoM
-  // between the feet, so the CoM falls away from the stance foot for the whole first swing (0.246 s with the 0.6 s
-  // gait): from the 0.26 m stance of abduction 0.04 it diverged until the leg force it needs left the 0.5 friction
-  // cone of WBIC and the MPC, WBIC dropped the stance force to its 2 N minimum and Pat fell in the first step.
-  double abduction = -0.10;
+  double abduction = 0.04;  // narrow stance (feet ~0.26 m apart): the first step starts from rest between the feet
   double knee = 1.2;
   double foot_clearance = 0.01;  // m, foot-centre height (the foot sphere's radius: touching the ground)
 };

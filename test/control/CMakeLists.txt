@@ -35,3 +35,6 @@ rmpwbc_add_test(test_push_sweep_branching SOURCES test_push_sweep_branching.cpp 
 # the reason) only when the Slurm packages cannot be installed.
 add_test(NAME SlurmPushSweep COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm/test-local-slurm.sh $<TARGET_FILE:pat-sim>)
 set_tests_properties(SlurmPushSweep PROPERTIES LABELS "control;slurm" SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The MPC solved outside the controller (pat-firmware's MPC thread) equals the inline closed loop bit for bit.
+rmpwbc_add_test(test_mpc_handoff SOURCES test_mpc_handoff.cpp
+                LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim LABELS control)

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim_host/app/pat_push_sweep_figures.hpp"
 #include "sim_host/plot/svg_plot.hpp"
 
 namespace rmpwbc::sim {
@@ -105,18 +106,26 @@ std::string strategyColor(PushStrategy s) {
 
 }  // namespace
 
+const char* pushSweepCsvHeader() {
+  return "strategy,force_n,direction_deg,instant,push_time_s,seed,success,fallen,fall_time_s,safety_stop,"
+         "collisions,crossing_steps,max_penetration_m";
+}
+
+std::string pushSweepCsvRow(const PushTrialResult& r) {
+  const PushTrial& t = r.trial;
+  std::ostringstream out;
+  out << toString(t.strategy) << ',' << number(t.force) << ',' << number(t.direction_deg) << ','
+      << toString(t.instant) << ',' << number(t.push_time) << ',' << t.seed << ',' << (r.success ? 1 : 0) << ','
+      << (r.fallen ? 1 : 0) << ',' << number(r.fall_time) << ',' << (r.safety_stop ? 1 : 0) << ',' << r.collisions
+      << ',' << r.crossing_steps << ',' << number(r.max_penetration);
+  return out.str();
+}
+
 void writePushSweepCsv(const std::vector<PushTrialResult>& results, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot open '" + path + "' for writing");
-  out << "strategy,force_n,direction_deg,instant,push_time_s,seed,success,fallen,fall_time_s,safety_stop,"
-         "collisions,crossing_steps,max_penetration_m\n";
-  for (const PushTrialResult& r : results) {
-    const PushTrial& t = r.trial;
-    out << toString(t.strategy) << ',' << number(t.force) << ',' << number(t.direction_deg) << ','
-        << toString(t.instant) << ',' << number(t.push_time) << ',' << t.seed << ',' << (r.success ? 1 : 0) << ','
-        << (r.fallen ? 1 : 0) << ',' << number(r.fall_time) << ',' << (r.safety_stop ? 1 : 0) << ','
-        << r.collisions << ',' << r.crossing_steps << ',' << number(r.max_penetration) << '\n';
-  }
+  out << pushSweepCsvHeader() << '\n';
+  for (const PushTrialResult& r : results) out << pushSweepCsvRow(r) << '\n';
   if (!out) throw std::runtime_error("error while writing '" + path + "'");
 }
 
@@ -212,6 +221,16 @@ void writePushSweepOutputs(const PushSweepPlan& plan, const std::vector<PushTria
   writePushSweepCsv(results, (base / "sweep.csv").string());
   writePushSweepJson(plan, summary, info, (base / "sweep.json").string());
   writePushSweepSvg(plan, summary, (base / "sweep.svg").string());
+  // Fig. 4(c): one polar plot per instant; the paper comparisons as text.
+  for (PushInstant instant : plan.sweep.instants) {
+    writePushSweepPolarSvg(plan, results, instant, (base / ("sweep_polar_" + std::string(toString(instant)) + ".svg")).string());
+  }
+  {
+    std::ofstream text((base / "sweep_vs_paper.md").string());
+    text << formatPaperComparison(plan, summary) << "\n```\n"
+         << formatMatchedDifficulty(matchedDifficulty(plan, results)) << "```\n";
+    if (!text) throw std::runtime_error("cannot write " + (base / "sweep_vs_paper.md").string());
+  }
   // The configuration exactly as the trials read it: the source tree's file may have moved on since.
   const std::string config_copy = (base / "sweep.cfg").string();
   std::ofstream out(config_copy, std::ios::binary);

@@ -16,12 +16,17 @@ struct PushSweepRunInfo {
   double wall_time = 0.0;  // s
 };
 
+// One row of sweep.csv (no newline) and its header: the outcome of one trial, exactly as the file holds it.
+const char* pushSweepCsvHeader();
+std::string pushSweepCsvRow(const PushTrialResult& result);
+
 // Each throws std::runtime_error naming the path when it cannot write.
 void writePushSweepCsv(const std::vector<PushTrialResult>& results, const std::string& path);
 void writePushSweepJson(const PushSweepPlan& plan, const PushSweepSummary& summary, const PushSweepRunInfo& info,
                         const std::string& path);
 void writePushSweepSvg(const PushSweepPlan& plan, const PushSweepSummary& summary, const std::string& path);
-// Creates `folder` and writes sweep.csv, sweep.json, sweep.svg and sweep.cfg (the configuration used) into it.
+// Creates `folder` and writes sweep.csv, sweep.json, sweep.svg, sweep.cfg (the configuration used),
+// sweep_polar_<instant>.svg (Fig. 4(c)) and sweep_vs_paper.md (Table I beside the paper's, matched difficulty).
 void writePushSweepOutputs(const PushSweepPlan& plan, const std::vector<PushTrialResult>& results,
                            const PushSweepSummary& summary, const PushSweepRunInfo& info, const std::string& folder);
 

@@ -26,6 +26,15 @@ if(RMPWBC_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RMPWBC_SANITI
 else()
   message(STATUS "TickInstructionBudget not registered (needs valgrind and a portable Release build)")
 endif()
+# The sweep at scale: trials branched from a saved lead-in equal trials run from the start (row for row), a killed
+# sweep resumes to the same result, shards merge into the one-machine result.
+rmpwbc_add_test(test_push_sweep_branching SOURCES test_push_sweep_branching.cpp LIBS rmpwbc::pat_scenarios
+                LABELS control)
+# The cluster path: a 3-shard Slurm job array plus merge on a single-node Slurm started on localhost by the script
+# (munged, slurmctld, slurmd by hand); the merged sweep.csv must equal the one-machine one. Skipped (exit 77, with
+# the reason) only when the Slurm packages cannot be installed.
+add_test(NAME SlurmPushSweep COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm/test-local-slurm.sh $<TARGET_FILE:pat-sim>)
+set_tests_properties(SlurmPushSweep PROPERTIES LABELS "control;slurm" SKIP_RETURN_CODE 77 TIMEOUT 600)
 # The MPC solved outside the controller (pat-firmware's MPC thread) equals the inline closed loop bit for bit.
 rmpwbc_add_test(test_mpc_handoff SOURCES test_mpc_handoff.cpp
                 LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim LABELS control)

@@ -14,7 +14,7 @@ export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 BENCH_BUILD ?= build-bench
 BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
 
-.PHONY: all deps configure build test bench demo debug-test clean help collision-sweep sweep
+.PHONY: all deps configure build test bench demo debug-test clean help collision-sweep sweep hil bench-firmware
 
 all: build
 
@@ -25,6 +25,8 @@ help:
 	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/"
 	@echo "make collision-sweep  Mini Cheetah's high-speed self-collision sweep (paper Fig. 5/6) into out/collision-sweep/"
 	@echo "make sweep       the paper's push-recovery experiment at its size (10,000 trials) into out/sweep-paper/"
+	@echo "make hil         pat-firmware against the simulator (two processes, lockstep; HIL_ARGS= for pat-sim hil)"
+	@echo "make bench-firmware  pat-firmware's real-time loop for 60 s beside cyclictest (MPC thread vs inline)"
 	@echo "make clean       remove build folders"
 
 deps:
@@ -63,6 +65,14 @@ demo: build
 	@scripts/demo.sh $(BUILD)
 
 # The paper's Mini Cheetah experiment (none, APF, CBF, RMP over alpha; about 2 minutes on 2 cores). Not in `make test`.
+hil: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target pat-firmware pat-ctl pat-sim
+	@scripts/run-hil.sh $(BUILD) $(HIL_ARGS)
+
+bench-firmware: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target pat-firmware pat-sim
+	@scripts/bench-firmware-rt.sh $(BUILD) $(or $(BENCH_SECONDS),60)
+
 collision-sweep: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target mc-sim
 	@$(BUILD)/sim_host/app/mc-sim collision-sweep --out out/collision-sweep

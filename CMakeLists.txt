@@ -76,3 +76,14 @@ if(RMPWBC_BUILD_TESTS OR RMPWBC_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(test)
 endif()
+
+# The programs the kernel test bench (make kernel-test, scripts/kernel-test/) puts into its initramfs: those of
+# this list that exist in this tree (the robot executables may not yet), for the Makefile to build.
+set(_kernel_test_targets "")
+foreach(_target test_socketcan pat-motor-emulator pat-firmware pat-ctl)
+  if(TARGET ${_target})
+    list(APPEND _kernel_test_targets ${_target})
+  endif()
+endforeach()
+string(REPLACE ";" "\n" _kernel_test_lines "${_kernel_test_targets}")
+file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/kernel-test-targets.txt CONTENT "${_kernel_test_lines}\n")

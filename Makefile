@@ -14,7 +14,7 @@ export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 BENCH_BUILD ?= build-bench
 BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
 
-.PHONY: all deps configure build test bench demo debug-test clean help
+.PHONY: all deps configure build test bench demo debug-test kernel-test clean help
 
 all: build
 
@@ -23,6 +23,7 @@ help:
 	@echo "make test        set up, build and run the whole test suite"
 	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
 	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/"
+	@echo "make kernel-test boot the PREEMPT_RT kernel under QEMU and run the SocketCAN and firmware checks on vcan"
 	@echo "make clean       remove build folders"
 
 deps:
@@ -48,6 +49,13 @@ debug-test: deps
 	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)
 	@cd build-debug && ctest --output-on-failure -j $(JOBS)
+
+# The kernel test bench: Debian's PREEMPT_RT kernel under QEMU with vcan (scripts/kernel-test/run.sh). Builds only
+# the programs it puts into the guest (those that exist: build/kernel-test-targets.txt).
+kernel-test: configure
+	@scripts/install-deps.sh kernel
+	@cmake --build $(BUILD) -j $(JOBS) --target $$(cat $(BUILD)/kernel-test-targets.txt)
+	@scripts/kernel-test/run.sh $(BUILD)
 
 demo: build
 	@scripts/demo.sh $(BUILD)

@@ -1,8 +1,18 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the build needs, only those missing. Safe to run repeatedly.
+#   install-deps.sh            the build and the test suite
+#   install-deps.sh kernel     also the kernel test bench's host tools (make kernel-test)
+#   install-deps.sh package    also the packaging tools and their checks (make package, its tests)
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libode-dev libtinyxml2-dev nlohmann-json3-dev
           libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache)
+for group in "$@"; do
+  case "$group" in
+    kernel) packages+=(qemu-system-x86 can-utils cpio bc) ;;
+    package) packages+=(dpkg-dev lintian systemd debootstrap fakeroot) ;;
+    *) echo "install-deps: unknown group '$group' (kernel, package)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

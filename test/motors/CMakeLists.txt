@@ -4,3 +4,5 @@ rmpwbc_add_test(test_motor_bus SOURCES test_motor_bus.cpp LIBS rmpwbc::sim_motor
 rmpwbc_add_test(test_loop_runner SOURCES test_loop_runner.cpp LIBS rmpwbc::loop_runner rmpwbc::sim_motors
                 LABELS motors)
 rmpwbc_add_benchmark(bench_motor_bus SOURCES bench_motor_bus.cpp LIBS rmpwbc::sim_motors rmpwbc::hal_motor)
+rmpwbc_add_test(test_motor_emulator SOURCES test_motor_emulator.cpp
+                LIBS rmpwbc::sim_motors rmpwbc::hal_motor rmpwbc::motor_emulator_options LABELS motors)

@@ -3,8 +3,8 @@
 namespace rmpwbc::hal::can {
 
 InProcessBus::InProcessBus()
-    : host_(*this, to_device_, to_host_, statistics_.host_to_device),
-      device_(*this, to_host_, to_device_, statistics_.device_to_host) {}
+    : host_(*this, to_device_, to_host_, statistics_.host_to_device, BusSide::kHost),
+      device_(*this, to_host_, to_device_, statistics_.device_to_host, BusSide::kDevice) {}
 
 void InProcessBus::clear() {
   to_device_.clear();
@@ -22,6 +22,7 @@ CanStatus InProcessBus::Endpoint::send(const CanFrame& frame) {
     return CanStatus::kBusError;
   }
   ++sent_counter_;
+  if (bus_.tap_ != nullptr) bus_.tap_->onFrame(frame, side_);
   return CanStatus::kOk;
 }
 

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "hal/can/bus_tap.hpp"
 #include "hal/can/can_transport.hpp"
 #include "hal/can/frame_ring.hpp"
 
@@ -42,6 +43,9 @@ class InProcessBus {
   void setBusOff(bool bus_off) { bus_off_ = bus_off; }
   [[nodiscard]] bool busOff() const { return bus_off_; }
 
+  // An observer of every accepted frame (a bus log); nullptr removes it. Not owned.
+  void setTap(BusTap* tap) { tap_ = tap; }
+
   // Empties both directions (a bus reset).
   void clear();
 
@@ -54,8 +58,8 @@ class InProcessBus {
 
   class Endpoint final : public CanTransport {
    public:
-    Endpoint(InProcessBus& bus, Queue& outgoing, Queue& incoming, std::uint64_t& sent_counter)
-        : bus_(bus), outgoing_(outgoing), incoming_(incoming), sent_counter_(sent_counter) {}
+    Endpoint(InProcessBus& bus, Queue& outgoing, Queue& incoming, std::uint64_t& sent_counter, BusSide side)
+        : bus_(bus), outgoing_(outgoing), incoming_(incoming), sent_counter_(sent_counter), side_(side) {}
     CanStatus send(const CanFrame& frame) override;
     CanStatus receive(CanFrame& frame, std::chrono::microseconds timeout) override;
 
@@ -64,12 +68,14 @@ class InProcessBus {
     Queue& outgoing_;
     Queue& incoming_;
     std::uint64_t& sent_counter_;
+    BusSide side_;
   };
 
   Queue to_device_;
   Queue to_host_;
   Statistics statistics_;
   bool bus_off_ = false;
+  BusTap* tap_ = nullptr;
   Endpoint host_;
   Endpoint device_;
 };

@@ -5,3 +5,5 @@ rmpwbc_add_test(test_mit_protocol SOURCES test_mit_protocol.cpp test_joint_mappi
 rmpwbc_add_test(test_socketcan SOURCES test_socketcan.cpp test_socketcan_vcan.cpp test_can_error_frame.cpp LIBS rmpwbc::hal_socketcan LABELS hal)
 rmpwbc_add_test(test_rt SOURCES test_rt.cpp LIBS rmpwbc::hal_rt rmpwbc::loop_runner LABELS hal)
 rmpwbc_add_test(test_parsers SOURCES test_parsers.cpp LIBS rmpwbc::hal_imu rmpwbc::hal_mocap LABELS hal)
+rmpwbc_add_test(test_candump_log SOURCES test_candump_log.cpp LIBS rmpwbc::hal_can rmpwbc::hal_motor rmpwbc::sim_motors
+                LABELS hal)

@@ -87,3 +87,6 @@ foreach(_target test_socketcan test_candump_log pat-motor-emulator pat-firmware 
 endforeach()
 string(REPLACE ";" "\n" _kernel_test_lines "${_kernel_test_targets}")
 file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/kernel-test-targets.txt CONTENT "${_kernel_test_lines}\n")
+
+# The robot computer's Debian package (make package; packaging/).
+add_subdirectory(packaging)

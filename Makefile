@@ -13,8 +13,12 @@ export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 # this machine can run it (scripts/robot-isa.sh). `make bench BENCH_MARCH=` benchmarks the portable build.
 BENCH_BUILD ?= build-bench
 BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
+# The robot's package: built for the robot computer's instruction set whatever this machine runs (it is not run
+# here, only packed; the package tests run it only when this CPU can).
+PACKAGE_BUILD ?= build-package
+PACKAGE_MARCH ?= x86-64-v3
 
-.PHONY: all deps configure build test bench demo debug-test kernel-test clean help
+.PHONY: all deps configure build test bench demo debug-test kernel-test package package-test deploy clean help
 
 all: build
 
@@ -24,6 +28,9 @@ help:
 	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
 	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/"
 	@echo "make kernel-test boot the PREEMPT_RT kernel under QEMU and run the SocketCAN and firmware checks on vcan"
+	@echo "make package     the robot computer's .deb (x86-64-v3) in $(PACKAGE_BUILD)/package/"
+	@echo "make package-test check the package: contents, systemd units, lintian, install in a Debian 12 root"
+	@echo "make deploy ROBOT=user@host  copy, install and restart on the robot (DRY_RUN=1 prints the steps)"
 	@echo "make clean       remove build folders"
 
 deps:
@@ -57,8 +64,22 @@ kernel-test: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target $$(cat $(BUILD)/kernel-test-targets.txt)
 	@scripts/kernel-test/run.sh $(BUILD)
 
+package: deps
+	@scripts/install-deps.sh package
+	@cmake -S . -B $(PACKAGE_BUILD) -DCMAKE_BUILD_TYPE=Release -DRMPWBC_MARCH=$(PACKAGE_MARCH) -DRMPWBC_BUILD_TESTS=OFF \
+	  -DRMPWBC_BUILD_BENCHMARKS=OFF -DCMAKE_SKIP_INSTALL_ALL_DEPENDENCY=ON $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
+	@JOBS=$(JOBS) scripts/package/build-package.sh $(PACKAGE_BUILD)
+
+package-test: deps
+	@scripts/install-deps.sh package
+	@scripts/package/test-package.sh $(PACKAGE_BUILD) $(PACKAGE_MARCH)
+
+# DRY_RUN=1 prints the steps without building or connecting.
+deploy: $(if $(filter 1,$(DRY_RUN)),,package)
+	@scripts/package/deploy.sh $(PACKAGE_BUILD) "$(ROBOT)"
+
 demo: build
 	@scripts/demo.sh $(BUILD)
 
 clean:
-	rm -rf build build-bench build-debug
+	rm -rf build build-bench build-debug build-package

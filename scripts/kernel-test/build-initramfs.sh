@@ -6,7 +6,8 @@
 #
 # Contents: busybox-static (the shell and tools, /init below), can-utils, the CAN kernel modules needed for vcan
 # and raw sockets with their dependencies (from modules.dep), the given project binaries in /opt/rmpwbc/bin with
-# the shared libraries `ldd` names, and the bench's steps (steps/*.sh, run in name order by init.sh).
+# the shared libraries `ldd` names, the bench's steps (steps/*.sh, run in name order by init.sh) and the files in
+# $KTEST_DATA (in /bench/data).
 set -euo pipefail
 cache=$1
 work=$2
@@ -76,7 +77,9 @@ for binary in "$root"/usr/bin/*; do copy_libraries "$binary"; done
 
 cp "$here/init.sh" "$root/init"
 cp "$here"/steps/*.sh "$root/bench/steps/"
-[ -d "$here/data" ] && cp -r "$here/data" "$root/bench/data"
+# Files the steps read (KTEST_DATA: the robot configuration rewritten for the bench, by run.sh).
+mkdir -p "$root/bench/data"
+[ -n "${KTEST_DATA:-}" ] && cp -r "$KTEST_DATA"/. "$root/bench/data/"
 chmod +x "$root/init" "$root"/bench/steps/*.sh
 (cd "$root" && find . | cpio --quiet -o -H newc | gzip -1) > "$output"
 echo "build-initramfs: $(du -h "$output" | cut -f1) initramfs, kernel $kernel_version, modules: ${order[*]}" >&2

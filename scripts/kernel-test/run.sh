@@ -25,9 +25,19 @@ for relative in test/hal/test_socketcan test/hal/test_candump_log sim_host/app/p
   fi
 done
 
+# The bench's copies of the robot's configuration (bench-robot-config.sed: the CAN bus is vcan0).
+data="$work/data"
+rm -rf "$data"
+mkdir -p "$data"
+source_dir="$(cd "$here/../.." && pwd)"
+if [ -f "$source_dir/firmware/app/config/pat-robot.cfg" ]; then
+  sed -f "$here/bench-robot-config.sed" "$source_dir/firmware/app/config/pat-robot.cfg" > "$data/pat-robot.cfg"
+fi
+cp "$source_dir/sim_host/config/pat.cfg" "$data/pat.cfg"
+
 started=$(date +%s.%N)
 cache=$("$here/fetch-debs.sh")
-kernel=$("$here/build-initramfs.sh" "$cache" "$work" "$work/initramfs.cpio.gz" "${binaries[@]}")
+kernel=$(KTEST_DATA="$data" "$here/build-initramfs.sh" "$cache" "$work" "$work/initramfs.cpio.gz" "${binaries[@]}")
 
 append="console=ttyS0 panic=-1 quiet loglevel=3"
 [ -n "${KTEST_ONLY:-}" ] && append+=" ktest.only=$KTEST_ONLY"

@@ -1,0 +1,117 @@
+# The robot firmware on the PREEMPT_RT kernel's CAN stack, against pat-motor-emulator on vcan0:
+#   1. pat-ctl hold: OFF -> CONNECT -> ENABLE -> HOLD (no fault), HOLD for 5 s, pat-ctl stop: STOP/OFF;
+#      the frames candump saw from a second socket equal the firmware's frames_sent (ids 1..6) and
+#      frames_received (id 0) from pat-ctl status;
+#   2. pat-ctl hold again, then `ip link set vcan0 down` during HOLD: DAMPING or OFF with reason "bus error";
+#      `ip link set vcan0 up`: the fault stays latched and no motion command (kp or kd > 0) reaches the bus.
+# It expects `pat-ctl status` to print `key: value` lines, among them `state: <OFF|CONNECT|ENABLE|HOLD|STEP|
+# STOP|DAMPING>`, `reason: <text>` (latched fault reason, `none` without one), `frames_sent: N` and
+# `frames_received: N`.
+firmware=/opt/rmpwbc/bin/pat-firmware
+ctl=/opt/rmpwbc/bin/pat-ctl
+emulator=/opt/rmpwbc/bin/pat-motor-emulator
+config=/bench/data/pat-robot.cfg
+for program in "$firmware" "$ctl" "$emulator"; do
+  [ -x "$program" ] || { echo "firmware scenario: $(basename "$program") is not built in this tree: skipped"; exit 77; }
+done
+[ -r "$config" ] || { echo "firmware scenario: no robot configuration (firmware/app/config/pat-robot.cfg): skipped"; exit 77; }
+socket=$(sed -n 's/^[[:space:]]*operator\.socket[[:space:]]*=[[:space:]]*//p' "$config")
+socket=${socket:-/run/pat/operator.sock}
+mkdir -p "$(dirname "$socket")"
+
+fail() {
+  echo "firmware scenario: FAIL: $*"
+  echo "--- pat-ctl status"; "$ctl" --socket "$socket" status
+  echo "--- firmware output (last 30 lines)"; tail -30 /tmp/firmware.out
+  echo "--- emulator output"; kill -TERM "$emulator_pid" 2>/dev/null; sleep 0.3; cat /tmp/emulator.out
+  exit 1
+}
+status() { "$ctl" --socket "$socket" status 2>/dev/null; }
+field() { status | sed -n "s/^$1: *//p" | head -1; }
+# wait_state <seconds> <state...>: polls every 0.1 s, remembers every state seen in $seen.
+wait_state() {
+  local limit=$(( $1 * 10 )) n=0 state
+  shift
+  while [ $n -lt $limit ]; do
+    state=$(field state)
+    case " $seen " in *" $state "*) ;; *) [ -n "$state" ] && seen="$seen $state" ;; esac
+    for wanted in "$@"; do [ "$state" = "$wanted" ] && return 0; done
+    sleep 0.1
+    n=$((n + 1))
+  done
+  return 1
+}
+
+candump -D -L vcan0 > /tmp/firmware-bus.log 2>/dev/null &
+dump=$!
+"$emulator" --interface vcan0 --physics-rate 10000 > /tmp/emulator.out 2>&1 &
+emulator_pid=$!
+"$firmware" --config "$config" > /tmp/firmware.out 2>&1 &
+firmware_pid=$!
+n=0
+until status >/dev/null; do
+  n=$((n + 1))
+  [ $n -lt 100 ] || fail "pat-ctl status got no answer on $socket within 10 s"
+  kill -0 $firmware_pid 2>/dev/null || fail "pat-firmware exited at start-up"
+  sleep 0.1
+done
+echo "firmware scenario: started, state $(field state)"
+
+# 1. Hold for 5 s, stop; the counts agree with candump's.
+seen=""
+"$ctl" --socket "$socket" hold || fail "pat-ctl hold refused"
+wait_state 20 HOLD DAMPING || fail "no HOLD within 20 s (states seen:$seen)"
+[ "$(field state)" = HOLD ] || fail "went to $(field state) instead of HOLD, reason '$(field reason)'"
+echo "firmware scenario: states seen up to HOLD:$seen"
+case "$seen" in *DAMPING*|*STEP*|*STOP*) fail "unexpected state on the way to HOLD:$seen" ;; esac
+for i in 1 2 3 4 5 6 7 8 9 10; do
+  sleep 0.5
+  [ "$(field state)" = HOLD ] || fail "left HOLD after $i half-seconds: $(field state), reason '$(field reason)'"
+done
+echo "firmware scenario: held 5 s"
+"$ctl" --socket "$socket" stop || fail "pat-ctl stop refused"
+wait_state 20 OFF || fail "not OFF within 20 s after stop (states seen:$seen)"
+case "$seen" in *DAMPING*) fail "went through DAMPING on a normal stop:$seen" ;; esac
+sleep 0.5  # the last frames and their replies are through
+sent=$(field frames_sent)
+received=$(field frames_received)
+commands=$(grep -c ' 00[1-6]#' /tmp/firmware-bus.log)
+replies=$(grep -c ' 000#' /tmp/firmware-bus.log)
+echo "firmware scenario: firmware frames_sent $sent frames_received $received; candump commands $commands replies $replies"
+[ -n "$sent" ] && [ "$sent" -gt 0 ] || fail "frames_sent missing or zero"
+[ "$sent" = "$commands" ] || fail "frames_sent $sent != $commands command frames on the bus"
+[ "$received" = "$replies" ] || fail "frames_received $received != $replies reply frames on the bus"
+
+# 2. The interface goes down during HOLD.
+seen=""
+"$ctl" --socket "$socket" hold || fail "second pat-ctl hold refused"
+wait_state 20 HOLD || fail "no HOLD the second time (states seen:$seen)"
+sleep 1
+ip link set vcan0 down
+wait_state 5 DAMPING OFF || fail "still $(field state) 5 s after vcan0 went down"
+reason=$(field reason)
+echo "firmware scenario: vcan0 down -> $(field state), reason '$reason'"
+case "$reason" in *"bus error"*) ;; *) fail "reason '$reason' does not say bus error" ;; esac
+wait_state 10 OFF || fail "not OFF within 10 s after the bus error (states seen:$seen)"
+up_line=$(wc -l < /tmp/firmware-bus.log)
+ip link set vcan0 up
+sleep 3
+state=$(field state)
+reason=$(field reason)
+echo "firmware scenario: vcan0 up again -> $state, reason '$reason'"
+[ "$state" = OFF ] || [ "$state" = DAMPING ] || fail "state $state after the interface came back"
+case "$reason" in *"bus error"*) ;; *) fail "the reason '$reason' is no longer latched" ;; esac
+# Command frames after the interface came back: none may carry gains (a zero-torque or exit frame is fine).
+motion=$(tail -n +$((up_line + 1)) /tmp/firmware-bus.log | sed -n 's/.* 00[1-6]#\(.*\)/\1/p' |
+         awk '$0 !~ /^FFFFFFFFFFFFFF/ && (substr($0, 8, 3) != "000" || substr($0, 11, 3) != "000")' | wc -l)
+echo "firmware scenario: motion commands after the interface came back: $motion"
+[ "$motion" = 0 ] || fail "motion restarted by itself ($motion commands with gains)"
+
+kill -TERM $firmware_pid
+wait $firmware_pid
+echo "firmware scenario: pat-firmware exited with $? after SIGTERM"
+kill -TERM $emulator_pid
+wait $emulator_pid
+kill $dump
+sed -n 's/^\(frames_received\|replies_sent\|link_down_events\): /emulator \1: /p' /tmp/emulator.out
+echo "firmware scenario: PASS"

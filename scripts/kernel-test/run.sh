@@ -25,13 +25,13 @@ for relative in test/hal/test_socketcan test/hal/test_candump_log sim_host/app/p
   fi
 done
 
-# The bench's copies of the robot's configuration (bench-robot-config.sed: the CAN bus is vcan0).
+# The bench's copies of the robot's configuration (bench-robot-config.awk: vcan0, the emulator's IMU pty, ...).
 data="$work/data"
 rm -rf "$data"
 mkdir -p "$data"
 source_dir="$(cd "$here/../.." && pwd)"
 if [ -f "$source_dir/firmware/app/config/pat-robot.cfg" ]; then
-  sed -f "$here/bench-robot-config.sed" "$source_dir/firmware/app/config/pat-robot.cfg" > "$data/pat-robot.cfg"
+  awk -f "$here/bench-robot-config.awk" "$source_dir/firmware/app/config/pat-robot.cfg" > "$data/pat-robot.cfg"
 fi
 cp "$source_dir/sim_host/config/pat.cfg" "$data/pat.cfg"
 

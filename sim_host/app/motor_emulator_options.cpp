@@ -21,6 +21,9 @@ const char* const kMotorEmulatorUsage =
     "  --inertia <kg m^2>     each joint's inertia, joint side (default 0.02)\n"
     "  --physics-rate <Hz>    joint integration rate (default 40000, the motors' control rate)\n"
     "  --duration <s>         exit after this long (default 0: run until SIGTERM or SIGINT)\n"
+    "  --imu-pty <path>       also emulate the IMU: MIP packets of a robot standing still, on a pseudo-terminal\n"
+    "                         linked at <path> (pat-firmware's imu.device on a bench without an IMU)\n"
+    "  --imu-rate <Hz>        IMU packet rate (default 500)\n"
     "  --help                 this text\n"
     "exit code: 0 after a clean stop, 1 when the interface cannot be opened, 2 on bad input\n";
 
@@ -63,7 +66,7 @@ MotorEmulatorParse parseMotorEmulatorOptions(const std::vector<std::string>& arg
       continue;
     }
     static const char* const kValueFlags[] = {"--interface", "--silent-motor", "--error-code", "--inertia",
-                                              "--physics-rate", "--duration"};
+                                              "--physics-rate", "--duration", "--imu-pty", "--imu-rate"};
     bool known = false;
     for (const char* name : kValueFlags) known = known || flag == name;
     if (!known) {
@@ -107,6 +110,18 @@ MotorEmulatorParse parseMotorEmulatorOptions(const std::vector<std::string>& arg
         return parse;
       }
       options.physics_rate = number;
+    } else if (flag == "--imu-pty") {
+      if (value.empty() || value[0] != '/') {
+        parse.error = "--imu-pty: '" + value + "' is not an absolute path";
+        return parse;
+      }
+      options.imu_pty = value;
+    } else if (flag == "--imu-rate") {
+      if (!parseNumber(value, number) || number < 1.0 || number > 10000.0) {
+        parse.error = "--imu-rate: '" + value + "' is not a rate in [1, 10000] Hz";
+        return parse;
+      }
+      options.imu_rate = number;
     } else if (flag == "--duration") {
       if (!parseNumber(value, number) || number < 0.0 || number > 1e7) {
         parse.error = "--duration: '" + value + "' is not a duration >= 0 s";

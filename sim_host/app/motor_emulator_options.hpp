@@ -20,6 +20,8 @@ struct MotorEmulatorOptions {
   double inertia = 0.02;                   // --inertia <kg m^2>: each joint's rigid inertia, joint side
   double physics_rate = 40000.0;           // --physics-rate <Hz>: joint integration (the motors' control rate)
   double duration = 0.0;                   // --duration <s>: exit after this long; 0 = until SIGTERM/SIGINT
+  std::string imu_pty;                     // --imu-pty <path>: also an IMU (MIP packets) on a pty linked here
+  double imu_rate = 500.0;                 // --imu-rate <Hz>
   bool help = false;
 };
 

@@ -13,6 +13,7 @@
 #include "hal/rt/periodic_timer.hpp"
 #include "hal/socketcan/can_error_frame.hpp"
 #include "hal/socketcan/socketcan_transport.hpp"
+#include "sim_host/app/imu_pty_streamer.hpp"
 #include "sim_host/app/motor_emulator_options.hpp"
 #include "sim_host/motors/emulated_motor_set.hpp"
 #include "sim_host/motors/rigid_joint_load.hpp"
@@ -74,15 +75,25 @@ int main(int argc, char** argv) {
   motors::RigidJointLoad<kJoints> load(motors::RigidJointLoad<kJoints>::JointVector::Constant(options.inertia),
                                        1.0 / options.physics_rate);
 
+  app::ImuPtyStreamer imu;
+  if (!options.imu_pty.empty()) {
+    const std::string error = imu.open(options.imu_pty, options.imu_rate);
+    if (!error.empty()) {
+      std::fprintf(stderr, "pat-motor-emulator: %s\n", error.c_str());
+      return 1;
+    }
+  }
+
   struct sigaction action {};
   action.sa_handler = requestStop;
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGTERM, &action, nullptr);
   ::sigaction(SIGINT, &action, nullptr);
 
-  std::printf("pat-motor-emulator: %d motors on %s, inertia %.3g kg m^2, physics %.0f Hz%s\n", kJoints,
+  std::printf("pat-motor-emulator: %d motors on %s, inertia %.3g kg m^2, physics %.0f Hz%s%s%s\n", kJoints,
               options.interface_name.c_str(), options.inertia, options.physics_rate,
-              options.status_replies ? ", 8-byte replies" : "");
+              options.status_replies ? ", 8-byte replies" : "", imu.isOpen() ? ", IMU on " : "",
+              imu.isOpen() ? options.imu_pty.c_str() : "");
   std::fflush(stdout);
 
   using Clock = rmpwbc::hal::rt::MonotonicClock;
@@ -95,10 +106,12 @@ int main(int argc, char** argv) {
     if (options.duration > 0.0 && static_cast<double>(now_ns - start_ns) * 1e-9 >= options.duration) break;
     // Sleep until a command arrives (or 1 ms, so the joints keep moving without traffic), then bring the joints
     // to the present and answer what arrived from the state at this instant, as the real motors do.
-    const CanStatus readable = transport.waitReadable(std::chrono::microseconds{1000});
+    const CanStatus readable =
+        transport.waitReadable(std::chrono::microseconds{imu.isOpen() ? 500 : 1000});
     const std::int64_t woke_ns = Clock::nowNs();
     load.advance(set, static_cast<double>(woke_ns - last_ns) * 1e-9);
     last_ns = woke_ns;
+    imu.publish(woke_ns);
     if (readable == CanStatus::kBusError) {
       ++bus_errors;
       if (!link_was_down) std::fprintf(stderr, "pat-motor-emulator: bus error on %s (interface down?)\n",
@@ -127,6 +140,10 @@ int main(int argc, char** argv) {
               socketcan::describeErrorEvents(statistics.error_events));
   std::printf("physics_steps: %lld (skipped %lld)\n", static_cast<long long>(load.steps()),
               static_cast<long long>(load.skipped()));
+  if (imu.isOpen()) {
+    std::printf("imu_packets: %llu (dropped %llu)\n", static_cast<unsigned long long>(imu.packetsWritten()),
+                static_cast<unsigned long long>(imu.packetsDropped()));
+  }
   for (int j = 0; j < kJoints; ++j) {
     const auto& motor = set.motor(j);
     std::printf("motor %u %s: frames %llu ignored %llu motor_mode %d q %.4f rad qd %.4f rad/s\n",

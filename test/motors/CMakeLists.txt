@@ -5,4 +5,5 @@ rmpwbc_add_test(test_loop_runner SOURCES test_loop_runner.cpp LIBS rmpwbc::loop_
                 LABELS motors)
 rmpwbc_add_benchmark(bench_motor_bus SOURCES bench_motor_bus.cpp LIBS rmpwbc::sim_motors rmpwbc::hal_motor)
 rmpwbc_add_test(test_motor_emulator SOURCES test_motor_emulator.cpp
-                LIBS rmpwbc::sim_motors rmpwbc::hal_motor rmpwbc::motor_emulator_options LABELS motors)
+                LIBS rmpwbc::sim_motors rmpwbc::hal_motor rmpwbc::hal_imu rmpwbc::motor_emulator_options
+                LABELS motors)

@@ -6,12 +6,18 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <filesystem>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "firmware/io/command_frame.hpp"
 #include "firmware/io/sensor_frame.hpp"
 #include "hal/can/in_process_bus.hpp"
 #include "hal/motor/joint_mapping.hpp"
 #include "hal/motor/motor_bus.hpp"
+#include "hal/imu/mip_imu_parser.hpp"
+#include "sim_host/app/imu_pty_streamer.hpp"
 #include "sim_host/app/motor_emulator_options.hpp"
 #include "sim_host/motors/emulated_motor_set.hpp"
 #include "sim_host/motors/rigid_joint_load.hpp"
@@ -134,7 +140,8 @@ TEST(RigidJointLoad, AdvanceDoesNotAllocate) {
 TEST(MotorEmulatorOptions, EveryFlagIsRead) {
   const auto parse = app::parseMotorEmulatorOptions({"--interface", "vcan0", "--silent-motor", "3", "--silent-motor",
                                                      "6", "--error-code", "2:17", "--inertia", "0.5",
-                                                     "--physics-rate", "10000", "--duration", "2.5"});
+                                                     "--physics-rate", "10000", "--duration", "2.5",
+                                                     "--imu-pty", "/tmp/imu", "--imu-rate", "250"});
   ASSERT_TRUE(parse.ok()) << parse.error;
   const auto& o = parse.options;
   EXPECT_EQ(o.interface_name, "vcan0");
@@ -148,6 +155,8 @@ TEST(MotorEmulatorOptions, EveryFlagIsRead) {
   EXPECT_DOUBLE_EQ(o.inertia, 0.5);
   EXPECT_DOUBLE_EQ(o.physics_rate, 10000.0);
   EXPECT_DOUBLE_EQ(o.duration, 2.5);
+  EXPECT_EQ(o.imu_pty, "/tmp/imu");
+  EXPECT_DOUBLE_EQ(o.imu_rate, 250.0);
   EXPECT_TRUE(app::parseMotorEmulatorOptions({"--help"}).options.help);
 }
 
@@ -166,6 +175,8 @@ TEST(MotorEmulatorOptions, BadInputIsNamed) {
       {{"--interface", "vcan0", "--inertia", "nan"}, "not an inertia"},
       {{"--interface", "vcan0", "--physics-rate", "10"}, "not a rate"},
       {{"--interface", "vcan0", "--duration", "inf"}, "not a duration"},
+      {{"--interface", "vcan0", "--imu-pty", "relative/imu"}, "not an absolute path"},
+      {{"--interface", "vcan0", "--imu-rate", "0"}, "not a rate in [1, 10000] Hz"},
       {{"--interface", "vcan0", "--bogus"}, "unknown option '--bogus'"},
       {{"--interface", "vcan0", "stray"}, "unexpected argument 'stray'"},
   };
@@ -174,6 +185,40 @@ TEST(MotorEmulatorOptions, BadInputIsNamed) {
     EXPECT_FALSE(parse.ok()) << c.expected;
     EXPECT_NE(parse.error.find(c.expected), std::string::npos) << parse.error;
   }
+}
+
+TEST(ImuPtyStreamer, AReaderOfTheLinkGetsValidPacketsOfARobotStandingStill) {
+  const std::filesystem::path link = std::filesystem::temp_directory_path() / "rmpwbc-test-imu-pty";
+  app::ImuPtyStreamer imu;
+  const std::string error = imu.open(link.string(), 500.0);
+  if (!error.empty()) GTEST_SKIP() << "no pseudo-terminals here: " << error;
+  ASSERT_TRUE(std::filesystem::is_symlink(link));
+  const int fd = ::open(link.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK);
+  ASSERT_GE(fd, 0);
+  // 10 ms of calls every 0.5 ms at 500 Hz: 5 packets (the first at once).
+  for (std::int64_t t = 1'000'000; t < 11'000'000; t += 500'000) imu.publish(t);
+  EXPECT_EQ(imu.packetsWritten(), 5u);
+  std::uint8_t bytes[4096];
+  const ssize_t got = ::read(fd, bytes, sizeof(bytes));
+  ::close(fd);
+  ASSERT_GT(got, 0);
+  rmpwbc::hal::imu::MipFramer framer;
+  int valid = 0;
+  for (ssize_t i = 0; i < got; ++i) {
+    if (!framer.push(bytes[i])) continue;
+    rmpwbc::io::ImuSample sample;
+    ASSERT_EQ(rmpwbc::hal::imu::parseMipImuPacket(framer.packet(), framer.packetSize(), {}, 0, sample),
+              rmpwbc::hal::imu::ImuParseError::kNone);
+    // Upright and still in the controller's frames: identity attitude, 1 g up, no rotation.
+    EXPECT_NEAR(sample.orientation.angularDistance(Eigen::Quaterniond::Identity()), 0.0, 1e-6);
+    EXPECT_NEAR(sample.linear_acceleration.z(), 9.80665, 1e-5);
+    EXPECT_NEAR(sample.linear_acceleration.head<2>().norm(), 0.0, 1e-6);
+    EXPECT_EQ(sample.angular_velocity.norm(), 0.0);
+    ++valid;
+  }
+  EXPECT_EQ(valid, 5);
+  imu.close();
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(link)));
 }
 
 }  // namespace

@@ -15,7 +15,9 @@ for program in "$firmware" "$ctl" "$emulator"; do
   [ -x "$program" ] || { echo "firmware scenario: $(basename "$program") is not built in this tree: skipped"; exit 77; }
 done
 [ -r "$config" ] || { echo "firmware scenario: no robot configuration (firmware/app/config/pat-robot.cfg): skipped"; exit 77; }
-socket=$(sed -n 's/^[[:space:]]*operator\.socket[[:space:]]*=[[:space:]]*//p' "$config")
+# The operator socket: [operator] socket = ... (or a flat operator.socket = ...).
+socket=$(sed -n -e '/^\[operator\]/,/^\[/s/^[[:space:]]*socket[[:space:]]*=[[:space:]]*\([^ #]*\).*/\1/p' \
+                -e 's/^[[:space:]]*operator\.socket[[:space:]]*=[[:space:]]*\([^ #]*\).*/\1/p' "$config" | head -1)
 socket=${socket:-/run/pat/operator.sock}
 mkdir -p "$(dirname "$socket")"
 
@@ -44,8 +46,14 @@ wait_state() {
 
 candump -D -L vcan0 > /tmp/firmware-bus.log 2>/dev/null &
 dump=$!
-"$emulator" --interface vcan0 --physics-rate 10000 > /tmp/emulator.out 2>&1 &
+# The emulator is also the bench's IMU (a pty carrying MIP packets of a robot standing still): imu.device in the
+# bench's configuration points at the link (bench-robot-config.awk).
+imu=$(sed -n '/^\[imu\]/,/^\[/s/^[[:space:]]*device[[:space:]]*=[[:space:]]*\([^ #]*\).*/\1/p' "$config")
+imu=${imu:-/run/pat-bench/imu}
+mkdir -p "$(dirname "$imu")"
+"$emulator" --interface vcan0 --physics-rate 10000 --imu-pty "$imu" > /tmp/emulator.out 2>&1 &
 emulator_pid=$!
+sleep 0.3
 "$firmware" --config "$config" > /tmp/firmware.out 2>&1 &
 firmware_pid=$!
 n=0
@@ -113,5 +121,5 @@ echo "firmware scenario: pat-firmware exited with $? after SIGTERM"
 kill -TERM $emulator_pid
 wait $emulator_pid
 kill $dump
-sed -n 's/^\(frames_received\|replies_sent\|link_down_events\): /emulator \1: /p' /tmp/emulator.out
+grep -E '^(frames_received|replies_sent|link_down_events|imu_packets):' /tmp/emulator.out | sed 's/^/emulator /'
 echo "firmware scenario: PASS"

@@ -10,6 +10,10 @@ BEGIN {
   bench["realtime.control_cpu"] = "1"                  # QEMU has CPUs 0 and 1
   bench["realtime.mpc_cpu"] = "0"
   bench["log.path"] = "/tmp/pat-firmware.csv"
+  # Software emulation (TCG) runs the firmware 10-50x slower than the robot's CPU and shares two host cores: the
+  # bench checks function, not timing, so it gives the stale-motor and stale-IMU detectors more slack.
+  bench["can.max_stale_ticks"] = "50"
+  bench["imu.stale_ms"] = "100"
   bench["controller.config"] = "/bench/data/pat.cfg"   # the controller's tuning, copied next to this file
   section = ""
 }

@@ -24,6 +24,8 @@ const char* const kMotorEmulatorUsage =
     "  --imu-pty <path>       also emulate the IMU: MIP packets of a robot standing still, on a pseudo-terminal\n"
     "                         linked at <path> (pat-firmware's imu.device on a bench without an IMU)\n"
     "  --imu-rate <Hz>        IMU packet rate (default 500)\n"
+    "  --priority <1..99>     run under SCHED_FIFO at this priority, memory locked (default: normal scheduling);\n"
+    "                         on a machine shared with the firmware, above the firmware's control thread\n"
     "  --help                 this text\n"
     "exit code: 0 after a clean stop, 1 when the interface cannot be opened, 2 on bad input\n";
 
@@ -66,7 +68,7 @@ MotorEmulatorParse parseMotorEmulatorOptions(const std::vector<std::string>& arg
       continue;
     }
     static const char* const kValueFlags[] = {"--interface", "--silent-motor", "--error-code", "--inertia",
-                                              "--physics-rate", "--duration", "--imu-pty", "--imu-rate"};
+                                              "--physics-rate", "--duration", "--imu-pty", "--imu-rate", "--priority"};
     bool known = false;
     for (const char* name : kValueFlags) known = known || flag == name;
     if (!known) {
@@ -122,6 +124,12 @@ MotorEmulatorParse parseMotorEmulatorOptions(const std::vector<std::string>& arg
         return parse;
       }
       options.imu_rate = number;
+    } else if (flag == "--priority") {
+      if (!parseInteger(value, 1, 99, integer)) {
+        parse.error = "--priority: '" + value + "' is not a SCHED_FIFO priority 1..99";
+        return parse;
+      }
+      options.priority = static_cast<int>(integer);
     } else if (flag == "--duration") {
       if (!parseNumber(value, number) || number < 0.0 || number > 1e7) {
         parse.error = "--duration: '" + value + "' is not a duration >= 0 s";

@@ -22,6 +22,8 @@ struct MotorEmulatorOptions {
   double duration = 0.0;                   // --duration <s>: exit after this long; 0 = until SIGTERM/SIGINT
   std::string imu_pty;                     // --imu-pty <path>: also an IMU (MIP packets) on a pty linked here
   double imu_rate = 500.0;                 // --imu-rate <Hz>
+  int priority = 0;                        // --priority <1..99>: SCHED_FIFO (the motors are separate hardware
+                                           // on the robot: on one shared CPU they must not starve)
   bool help = false;
 };
 

@@ -11,6 +11,7 @@
 
 #include "hal/motor/joint_mapping.hpp"
 #include "hal/rt/periodic_timer.hpp"
+#include "hal/rt/realtime_setup.hpp"
 #include "hal/socketcan/can_error_frame.hpp"
 #include "hal/socketcan/socketcan_transport.hpp"
 #include "sim_host/app/imu_pty_streamer.hpp"
@@ -74,6 +75,18 @@ int main(int argc, char** argv) {
   }
   motors::RigidJointLoad<kJoints> load(motors::RigidJointLoad<kJoints>::JointVector::Constant(options.inertia),
                                        1.0 / options.physics_rate);
+
+  if (options.priority > 0) {
+    rmpwbc::hal::rt::RealtimeSettings realtime;
+    realtime.fifo_priority = options.priority;
+    realtime.require = true;
+    const auto report = rmpwbc::hal::rt::configureRealtime(realtime);
+    if (!report.acceptable(realtime)) {
+      std::fprintf(stderr, "pat-motor-emulator: --priority %d refused:\n%s", options.priority,
+                   report.summary().c_str());
+      return 1;
+    }
+  }
 
   app::ImuPtyStreamer imu;
   if (!options.imu_pty.empty()) {

@@ -141,7 +141,7 @@ TEST(MotorEmulatorOptions, EveryFlagIsRead) {
   const auto parse = app::parseMotorEmulatorOptions({"--interface", "vcan0", "--silent-motor", "3", "--silent-motor",
                                                      "6", "--error-code", "2:17", "--inertia", "0.5",
                                                      "--physics-rate", "10000", "--duration", "2.5",
-                                                     "--imu-pty", "/tmp/imu", "--imu-rate", "250"});
+                                                     "--imu-pty", "/tmp/imu", "--imu-rate", "250", "--priority", "90"});
   ASSERT_TRUE(parse.ok()) << parse.error;
   const auto& o = parse.options;
   EXPECT_EQ(o.interface_name, "vcan0");
@@ -157,6 +157,7 @@ TEST(MotorEmulatorOptions, EveryFlagIsRead) {
   EXPECT_DOUBLE_EQ(o.duration, 2.5);
   EXPECT_EQ(o.imu_pty, "/tmp/imu");
   EXPECT_DOUBLE_EQ(o.imu_rate, 250.0);
+  EXPECT_EQ(o.priority, 90);
   EXPECT_TRUE(app::parseMotorEmulatorOptions({"--help"}).options.help);
 }
 
@@ -177,6 +178,7 @@ TEST(MotorEmulatorOptions, BadInputIsNamed) {
       {{"--interface", "vcan0", "--duration", "inf"}, "not a duration"},
       {{"--interface", "vcan0", "--imu-pty", "relative/imu"}, "not an absolute path"},
       {{"--interface", "vcan0", "--imu-rate", "0"}, "not a rate in [1, 10000] Hz"},
+      {{"--interface", "vcan0", "--priority", "100"}, "not a SCHED_FIFO priority 1..99"},
       {{"--interface", "vcan0", "--bogus"}, "unknown option '--bogus'"},
       {{"--interface", "vcan0", "stray"}, "unexpected argument 'stray'"},
   };

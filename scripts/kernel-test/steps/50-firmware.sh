@@ -28,6 +28,9 @@ fail() {
   echo "--- emulator output"; kill -TERM "$emulator_pid" 2>/dev/null; sleep 0.3; cat /tmp/emulator.out
   exit 1
 }
+# A wrong count is recorded and the scenario goes on, so one run shows every disagreement.
+problems=""
+problem() { echo "firmware scenario: PROBLEM: $*"; problems="$problems; $*"; }
 status() { "$ctl" --socket "$socket" status 2>/dev/null; }
 field() { status | sed -n "s/^$1: *//p" | head -1; }
 # wait_state <seconds> <state...>: polls every 0.1 s, remembers every state seen in $seen.
@@ -44,14 +47,18 @@ wait_state() {
   return 1
 }
 
-candump -D -L vcan0 > /tmp/firmware-bus.log 2>/dev/null &
+# candump runs under normal scheduling below the SCHED_FIFO firmware and emulator: a 16 MiB receive buffer
+# (SO_RCVBUFFORCE as root) so that it loses no frame while they run.
+candump -D -r 16777216 -L vcan0 > /tmp/firmware-bus.log 2>/dev/null &
 dump=$!
 # The emulator is also the bench's IMU (a pty carrying MIP packets of a robot standing still): imu.device in the
 # bench's configuration points at the link (bench-robot-config.awk).
 imu=$(sed -n '/^\[imu\]/,/^\[/s/^[[:space:]]*device[[:space:]]*=[[:space:]]*\([^ #]*\).*/\1/p' "$config")
 imu=${imu:-/run/pat-bench/imu}
 mkdir -p "$(dirname "$imu")"
-"$emulator" --interface vcan0 --physics-rate 10000 --imu-pty "$imu" > /tmp/emulator.out 2>&1 &
+# SCHED_FIFO 90, above the firmware's control thread (80): the motors are separate hardware on the robot, and
+# under software emulation a starved emulator would look like motors that stopped answering.
+"$emulator" --interface vcan0 --physics-rate 2000 --priority 90 --imu-pty "$imu" > /tmp/emulator.out 2>&1 &
 emulator_pid=$!
 sleep 0.3
 "$firmware" --config "$config" > /tmp/firmware.out 2>&1 &
@@ -81,14 +88,29 @@ echo "firmware scenario: held 5 s"
 wait_state 20 OFF || fail "not OFF within 20 s after stop (states seen:$seen)"
 case "$seen" in *DAMPING*) fail "went through DAMPING on a normal stop:$seen" ;; esac
 sleep 0.5  # the last frames and their replies are through
+# The lifecycle as the firmware's per-tick log recorded it (log.path; the column named "state"): polling pat-ctl
+# under software emulation is too slow to see the short CONNECT and ENABLE phases.
+log=$(sed -n '/^\[log\]/,/^\[/s/^[[:space:]]*path[[:space:]]*=[[:space:]]*\([^ #]*\).*/\1/p' "$config")
+if [ -n "$log" ] && [ -r "$log" ]; then
+  column=$(grep -v '^#' "$log" | head -1 | tr ',' '\n' | grep -nx state | cut -d: -f1)
+  if [ -n "$column" ]; then
+    lifecycle=$(grep -v '^#' "$log" | tail -n +2 | cut -d, -f"$column" | uniq | tr '\n' ' ')
+    echo "firmware scenario: lifecycle in the firmware's log: $lifecycle"
+    case " $lifecycle" in
+      *" CONNECT ENABLE HOLD "*STOP*OFF*) ;;
+      *) problem "the log's lifecycle '$lifecycle' is not ... CONNECT ENABLE HOLD ... STOP ... OFF" ;;
+    esac
+    case "$lifecycle" in *DAMPING*) problem "DAMPING in the log of a normal hold and stop" ;; esac
+  fi
+fi
 sent=$(field frames_sent)
 received=$(field frames_received)
 commands=$(grep -c ' 00[1-6]#' /tmp/firmware-bus.log)
 replies=$(grep -c ' 000#' /tmp/firmware-bus.log)
 echo "firmware scenario: firmware frames_sent $sent frames_received $received; candump commands $commands replies $replies"
 [ -n "$sent" ] && [ "$sent" -gt 0 ] || fail "frames_sent missing or zero"
-[ "$sent" = "$commands" ] || fail "frames_sent $sent != $commands command frames on the bus"
-[ "$received" = "$replies" ] || fail "frames_received $received != $replies reply frames on the bus"
+[ "$sent" = "$commands" ] || problem "frames_sent $sent != $commands command frames on the bus"
+[ "$received" = "$replies" ] || problem "frames_received $received != $replies reply frames on the bus"
 
 # 2. The interface goes down during HOLD.
 seen=""
@@ -122,4 +144,5 @@ kill -TERM $emulator_pid
 wait $emulator_pid
 kill $dump
 grep -E '^(frames_received|replies_sent|link_down_events|imu_packets):' /tmp/emulator.out | sed 's/^/emulator /'
+[ -z "$problems" ] || { echo "firmware scenario: FAIL:${problems#;}"; exit 1; }
 echo "firmware scenario: PASS"

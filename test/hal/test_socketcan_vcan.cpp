@@ -126,7 +126,7 @@ TEST(SocketCanVcan, ReceiveFiltersPassOnlyTheReplyIds) {
 }
 
 TEST(SocketCanVcan, FiltersRejectBadIdsAtOpen) {
-  REQUIRE_VCAN0();
+  // Checked before any socket exists: runs on every kernel.
   SocketCanTransport transport;
   SocketCanOptions options;
   options.accept_ids = {0x800};
@@ -134,6 +134,11 @@ TEST(SocketCanVcan, FiltersRejectBadIdsAtOpen) {
   EXPECT_EQ(result.error, sc::OpenError::kSetOptionFailed);
   EXPECT_NE(result.message.find("11-bit"), std::string::npos) << result.message;
   EXPECT_FALSE(transport.isOpen());
+  options.accept_ids.assign(SocketCanTransport::kMaxFilters + 1, 0);
+  EXPECT_NE(transport.open("vcan0", options).message.find("more than 32"), std::string::npos);
+  options.accept_ids.clear();
+  options.accept_only_id = 0x800;
+  EXPECT_EQ(transport.open("vcan0", options).error, sc::OpenError::kSetOptionFailed);
 }
 
 TEST(SocketCanVcan, FatalErrorFramesAreBusErrorsAdvisoryOnesAreCounted) {

@@ -10,7 +10,7 @@ target_compile_definitions(rmpwbc_pat_scenarios PRIVATE
                            RMPWBC_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/sim_host/config/pat.cfg")
 
 add_executable(pat-sim pat_sim_main.cpp)
-target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios)
+target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios rmpwbc::hil)
 
 # pat-motor-emulator: Pat's emulated motor controllers on a SocketCAN interface (the kernel test bench's motors).
 add_library(rmpwbc_motor_emulator_options STATIC motor_emulator_options.cpp imu_pty_streamer.cpp)

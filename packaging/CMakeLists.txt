@@ -19,6 +19,18 @@ endforeach()
 set(_robot_config ${PROJECT_SOURCE_DIR}/firmware/app/config/pat-robot.cfg)
 set(_controller_config ${PROJECT_SOURCE_DIR}/sim_host/config/pat.cfg)
 set(_conffiles "")
+# The robot configuration names the controller's file relative to the source tree; installed, it is the copy
+# next to it in /etc/rmpwbc.
+if(EXISTS ${_robot_config})
+  file(READ ${_robot_config} _text)
+  string(REGEX REPLACE "(\\[controller\\][^[]*\nconfig[ \t]*=[ \t]*)[^ \t\n#]+" "\\1/etc/rmpwbc/pat.cfg" _text
+         "${_text}")
+  if(NOT _text MATCHES "\nconfig[ \t]*=[ \t]*/etc/rmpwbc/pat.cfg")
+    message(FATAL_ERROR "packaging: cannot point [controller] config in ${_robot_config} at /etc/rmpwbc/pat.cfg")
+  endif()
+  set(_robot_config ${CMAKE_CURRENT_BINARY_DIR}/pat-robot.cfg)
+  file(WRITE ${_robot_config} "${_text}")
+endif()
 foreach(_config ${_robot_config} ${_controller_config})
   if(EXISTS ${_config})
     install(FILES ${_config} DESTINATION /etc/rmpwbc COMPONENT robot)

@@ -278,7 +278,10 @@ void PatRobot::actConnect() {
     opened = r.ok;
     if (!opened) copyText(reason_buffer_, r.message.c_str());
   } else {
-    const hal::socketcan::OpenResult r = socketcan_->open(config_.can_target);
+    // Only the motors' replies (id 0) reach the socket: the kernel drops other traffic before the tick sees it.
+    hal::socketcan::SocketCanOptions can_options;
+    can_options.accept_only_id = 0;
+    const hal::socketcan::OpenResult r = socketcan_->open(config_.can_target, can_options);
     opened = r.ok();
     if (!opened) copyText(reason_buffer_, r.message.c_str());
   }

@@ -2,6 +2,7 @@
 
 #include "hal/socketcan/can_error_frame.hpp"
 
+#include <array>
 #include <cerrno>
 #include <cstring>
 
@@ -61,22 +62,29 @@ OpenResult SocketCanTransport::open(const std::string& interface_name, const Soc
     return failure(OpenError::kBadInterfaceName, 0, interface_name,
                    "an interface name must have 1 to 15 characters (e.g. can0, vcan0)");
   }
-  std::vector<std::uint16_t> ids = options.accept_ids;
-  if (options.accept_only_id >= 0) {
-    if (options.accept_only_id > static_cast<int>(CAN_SFF_MASK)) {
-      return failure(OpenError::kSetOptionFailed, 0, interface_name, "accept_only_id is not an 11-bit id");
-    }
-    ids.push_back(static_cast<std::uint16_t>(options.accept_only_id));
-  }
-  if (ids.size() > kMaxFilters) {
+  // The kernel filters, built on the stack: opening with filters allocates nothing (the firmware opens its bus
+  // when the operator asks for CONNECT, and counts its control thread's allocations).
+  std::array<can_filter, kMaxFilters + 1> filters{};
+  std::size_t filter_count = 0;
+  if (options.accept_ids.size() > kMaxFilters) {
     return failure(OpenError::kSetOptionFailed, 0, interface_name, "more than 32 receive filter ids");
   }
-  for (const std::uint16_t id : ids) {
+  for (const std::uint16_t id : options.accept_ids) {
     if (id > CAN_SFF_MASK) {
       return failure(OpenError::kSetOptionFailed, 0, interface_name,
                      "receive filter id " + std::to_string(id) + " is not an 11-bit id");
     }
+    filters[filter_count++].can_id = id;
   }
+  if (options.accept_only_id >= 0) {
+    if (options.accept_only_id > static_cast<int>(CAN_SFF_MASK)) {
+      return failure(OpenError::kSetOptionFailed, 0, interface_name, "accept_only_id is not an 11-bit id");
+    }
+    filters[filter_count++].can_id = static_cast<canid_t>(options.accept_only_id);
+  }
+  // Each filter passes one standard data frame id (the EFF and RTR bits are part of the comparison, so extended
+  // and remote frames with the same low bits are refused by the kernel).
+  for (std::size_t i = 0; i < filter_count; ++i) filters[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
   const int fd = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
   if (fd < 0) {
     return failure(OpenError::kSocketFailed, errno, interface_name,
@@ -98,16 +106,9 @@ OpenResult SocketCanTransport::open(const std::string& interface_name, const Soc
       return fail(OpenError::kSetOptionFailed, errno, "setsockopt(CAN_RAW_ERR_FILTER) failed");
     }
   }
-  if (!ids.empty()) {
-    // Each filter passes one standard data frame id (the EFF and RTR bits are part of the comparison, so
-    // extended and remote frames with the same low bits are refused by the kernel).
-    std::vector<can_filter> filters(ids.size());
-    for (std::size_t i = 0; i < ids.size(); ++i) {
-      filters[i].can_id = ids[i];
-      filters[i].can_mask = CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG;
-    }
+  if (filter_count > 0) {
     if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(),
-                     static_cast<socklen_t>(filters.size() * sizeof(can_filter))) != 0) {
+                     static_cast<socklen_t>(filter_count * sizeof(can_filter))) != 0) {
       return fail(OpenError::kSetOptionFailed, errno, "setsockopt(CAN_RAW_FILTER) failed");
     }
   }

@@ -65,7 +65,7 @@ grep -Eq 'Max realtime priority +90 +90' /proc/\$pid/limits || fail "LimitRTPRIO
 grep -Eq 'Max locked memory +unlimited +unlimited' /proc/\$pid/limits || fail "LimitMEMLOCK not applied"
 allowed=\$(grep Cpus_allowed_list /proc/\$pid/status | tr -d ' \t' | cut -d: -f2)
 say "cpus allowed: \$allowed"
-[ "\$allowed" = 1 ] || fail "CPUAffinity not applied"
+[ "\$allowed" = 1-2 ] || fail "CPUAffinity not applied"
 if [ "$mode" = real ]; then
   status=\$(pat-ctl --socket /run/pat/operator.sock status)
   echo "\$status" | sed 's/^/PKGTEST pat-ctl: /'
@@ -101,7 +101,8 @@ ln -sf /lib/systemd/systemd "$root/init"
 (cd "$root" && find . | cpio --quiet -o -H newc | gzip -1) > "$work/root.cpio.gz"
 echo "boot-root: booting the Debian root ($(du -h "$work/root.cpio.gz" | cut -f1) initramfs) with systemd"
 set +e
-timeout --kill-after=5 240 qemu-system-x86_64 -accel tcg -cpu max -smp 2 -m 1536 -nographic -no-reboot -nodefaults \
+# Four CPUs as on the robot (the unit pins the controller to 1 and 2).
+timeout --kill-after=5 240 qemu-system-x86_64 -accel tcg -cpu max -smp 4 -m 1536 -nographic -no-reboot -nodefaults \
   -serial stdio -kernel "$kernel_root/boot/vmlinuz-$version" -initrd "$work/root.cpio.gz" \
   -append "console=ttyS0 panic=-1 rdinit=/init systemd.show_status=0 quiet loglevel=3" \
   < /dev/null > "$work/console.log" 2>&1

@@ -50,7 +50,8 @@ while :; do sleep 1; done
 STANDIN
   printf '#!/bin/sh\n# STAND-IN for the package test only.\necho "state: OFF"\n' > "$work/tree/usr/bin/pat-ctl"
   chmod 755 "$work/tree/usr/bin/pat-firmware" "$work/tree/usr/bin/pat-ctl"
-  printf 'can.bus = socketcan:can0\noperator.socket = /run/pat/operator.sock\n' > "$work/tree/etc/rmpwbc/pat-robot.cfg"
+  printf '[can]\nbus = socketcan:can0\n[operator]\nsocket = /run/pat/operator.sock\n[controller]\nconfig = /etc/rmpwbc/pat.cfg\n' \
+    > "$work/tree/etc/rmpwbc/pat-robot.cfg"
   echo /etc/rmpwbc/pat-robot.cfg >> "$work/tree/DEBIAN/conffiles"
   (cd "$work/tree" && find . -type f ! -path './DEBIAN/*' -printf '%P\0' | sort -z | xargs -0 md5sum > DEBIAN/md5sums)
   deb="$work/$(basename "$work"/build/package/rmpwbc-firmware_*_amd64.deb)"
@@ -69,13 +70,15 @@ done
 dpkg-deb -x "$deb" "$work/x"
 dpkg-deb -e "$deb" "$work/control"
 unit="$work/x/lib/systemd/system/rmpwbc-firmware.service"
-for line in LimitRTPRIO=90 LimitMEMLOCK=infinity CPUAffinity=1 Restart=no \
+for line in LimitRTPRIO=90 LimitMEMLOCK=infinity "CPUAffinity=1 2" Restart=no LogsDirectory=pat \
             "ExecStart=/usr/bin/pat-firmware --config /etc/rmpwbc/pat-robot.cfg"; do
   check "unit has $line" grep -qx "$line" "$unit"
 done
 check "can unit sets 1 Mbit/s" grep -q 'bitrate 1000000' "$work/x/lib/systemd/system/rmpwbc-can@.service"
 check "conffiles are the files under /etc" \
   diff <(sort "$work/control/conffiles") <(grep '^/etc/.*[^/]$' "$work/contents" | sort)
+check "installed robot configuration names /etc/rmpwbc/pat.cfg" \
+  grep -Eq '^config[[:space:]]*=[[:space:]]*/etc/rmpwbc/pat.cfg' "$work/x/etc/rmpwbc/pat-robot.cfg"
 if [ "$mode" = real ]; then
   # x86-64-v3 code uses the 256-bit AVX registers somewhere in the controller's arithmetic.
   check "pat-firmware has AVX2 (x86-64-v3) code" sh -c "objdump -d '$work/x/usr/bin/pat-firmware' | grep -q ymm"

@@ -299,6 +299,24 @@ TEST(SocketCanVcan, ReopenBindsAgainAfterTheInterfaceIsRecreated) {
   EXPECT_EQ(std::system("ip link delete vcan7"), 0);
 }
 
+TEST(SocketCanVcan, OpeningWithTheReplyFilterDoesNotAllocate) {
+  REQUIRE_VCAN0();
+  if (!rmpwbc::test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable";
+  SocketCanOptions options;
+  options.accept_only_id = 0;  // the motors' reply id, as the firmware opens its bus
+  SocketCanTransport transport;
+  const std::string name = "vcan0";  // built before the scope: the caller's string
+  std::size_t allocations = 0;
+  bool ok = false;
+  {
+    rmpwbc::test::AllocationScope scope;
+    ok = transport.open(name, options).ok();
+    allocations = scope.allocations();
+  }
+  EXPECT_TRUE(ok);
+  EXPECT_EQ(allocations, 0u);
+}
+
 TEST(SocketCanVcan, SendAndReceiveDoNotAllocateEvenWhileTheLinkIsDown) {
   REQUIRE_VCAN0();
   if (!rmpwbc::test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable";

@@ -108,6 +108,7 @@ received=$(field frames_received)
 commands=$(grep -c ' 00[1-6]#' /tmp/firmware-bus.log)
 replies=$(grep -c ' 000#' /tmp/firmware-bus.log)
 echo "firmware scenario: firmware frames_sent $sent frames_received $received; candump commands $commands replies $replies"
+echo "firmware scenario: control_thread_allocations $(field control_thread_allocations), transport_errors $(field transport_errors)"
 [ -n "$sent" ] && [ "$sent" -gt 0 ] || fail "frames_sent missing or zero"
 [ "$sent" = "$commands" ] || problem "frames_sent $sent != $commands command frames on the bus"
 [ "$received" = "$replies" ] || problem "frames_received $received != $replies reply frames on the bus"

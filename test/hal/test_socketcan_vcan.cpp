@@ -73,6 +73,15 @@ class RawWriter {
   int fd_ = -1;
 };
 
+// An error frame as a CAN controller's driver reports it (classes in the id, controller status in data[1]).
+::can_frame errorFrame(canid_t classes, std::uint8_t controller_status = 0) {
+  ::can_frame frame{};
+  frame.can_id = CAN_ERR_FLAG | classes;
+  frame.can_dlc = CAN_ERR_DLC;
+  frame.data[1] = controller_status;
+  return frame;
+}
+
 // Sets the interface administratively up or down (what `ip link set vcan0 up/down` does).
 bool setLinkUp(const char* interface, bool up) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
@@ -149,11 +158,7 @@ TEST(SocketCanVcan, FatalErrorFramesAreBusErrorsAdvisoryOnesAreCounted) {
   ASSERT_TRUE(transport.open("vcan0").ok());
 
   // An error-warning report followed by a reply: the reply is delivered, the warning counted.
-  ::can_frame warning{};
-  warning.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
-  warning.can_dlc = CAN_ERR_DLC;
-  warning.data[1] = CAN_ERR_CRTL_RX_WARNING;
-  ASSERT_TRUE(controller.write(warning));
+  ASSERT_TRUE(controller.write(errorFrame(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_WARNING)));
   ::can_frame reply{};
   reply.can_id = 0;
   reply.can_dlc = 6;
@@ -167,9 +172,7 @@ TEST(SocketCanVcan, FatalErrorFramesAreBusErrorsAdvisoryOnesAreCounted) {
   EXPECT_EQ(transport.statistics().last_error_events, sc::kErrorWarning);
 
   // Bus-off: the driver must see a bus error.
-  ::can_frame bus_off{};
-  bus_off.can_id = CAN_ERR_FLAG | CAN_ERR_BUSOFF;
-  bus_off.can_dlc = CAN_ERR_DLC;
+  const ::can_frame bus_off = errorFrame(CAN_ERR_BUSOFF);
   ASSERT_TRUE(controller.write(bus_off));
   EXPECT_EQ(transport.receive(got, kWait), CanStatus::kBusError);
   EXPECT_EQ(transport.statistics().error_frames, 2u);
@@ -177,11 +180,7 @@ TEST(SocketCanVcan, FatalErrorFramesAreBusErrorsAdvisoryOnesAreCounted) {
   EXPECT_STREQ(sc::describeErrorEvents(transport.statistics().last_error_events), "bus-off");
 
   // A receive-buffer overflow lost frames: also a bus error.
-  ::can_frame overflow{};
-  overflow.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
-  overflow.can_dlc = CAN_ERR_DLC;
-  overflow.data[1] = CAN_ERR_CRTL_RX_OVERFLOW;
-  ASSERT_TRUE(controller.write(overflow));
+  ASSERT_TRUE(controller.write(errorFrame(CAN_ERR_CRTL, CAN_ERR_CRTL_RX_OVERFLOW)));
   EXPECT_EQ(transport.receive(got, kWait), CanStatus::kBusError);
   EXPECT_EQ(transport.statistics().last_error_events, sc::kErrorOverflow);
 
@@ -200,9 +199,7 @@ TEST(SocketCanVcan, AStormOfWarningsEndsInATimeoutNotAnEndlessReceive) {
   ASSERT_TRUE(controller.ok());
   SocketCanTransport transport;
   ASSERT_TRUE(transport.open("vcan0").ok());
-  ::can_frame warning{};
-  warning.can_id = CAN_ERR_FLAG | CAN_ERR_PROT;
-  warning.can_dlc = CAN_ERR_DLC;
+  const ::can_frame warning = errorFrame(CAN_ERR_PROT);
   for (int i = 0; i < 40; ++i) ASSERT_TRUE(controller.write(warning));
   CanFrame got;
   int receives = 0;

@@ -5,13 +5,13 @@
 #
 #   run.sh [build folder]            (default: build)
 #   KTEST_ONLY=<pattern> run.sh      only the steps whose name contains the pattern
-#   KTEST_TIMEOUT=<seconds>          QEMU is killed after this long (default 240): the bench never hangs
+#   KTEST_TIMEOUT=<seconds>          QEMU is killed after this long (default 300; a loaded 2-core host slows software emulation 2-3x): the bench never hangs
 #
 # The guest's console goes to <build>/kernel-test/console.log (and to stdout when KTEST_VERBOSE=1).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build=$(realpath "${1:-build}")
-timeout_s=${KTEST_TIMEOUT:-240}
+timeout_s=${KTEST_TIMEOUT:-300}
 work="$build/kernel-test"
 mkdir -p "$work"
 

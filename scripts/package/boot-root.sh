@@ -5,11 +5,15 @@
 # can0 is a vcan here, so a test-only drop-in replaces the bit-rate step (a vcan has no bit rate); nothing of
 # this is in the package.
 #
-#   boot-root.sh <root with the package installed> <work folder> <real|stand-in>
+# The real firmware refuses to start without its IMU device: given pat-motor-emulator (4th argument), a test-only
+# unit runs it on can0 with its IMU pty linked at the configuration's device (/dev/ttyACM0).
+#
+#   boot-root.sh <root with the package installed> <work folder> <real|stand-in> [pat-motor-emulator]
 set -euo pipefail
 root=$1
 work=$2
 mode=$3
+emulator=${4:-}
 here="$(cd "$(dirname "$0")" && pwd)"
 mkdir -p "$work"
 
@@ -46,12 +50,23 @@ cat > "$root/etc/systemd/system/rmpwbc-can@.service.d/bench-vcan.conf" <<'UNIT'
 ExecStart=
 ExecStart=/sbin/ip link set %i up
 UNIT
+if [ -n "$emulator" ]; then
+  cp "$emulator" "$root/usr/local/bin/pat-motor-emulator"
+  cat > "$root/etc/systemd/system/rmpwbc-bench-motors.service" <<'UNIT'
+# Bench only: the robot's motors and IMU, emulated.
+[Unit]
+After=rmpwbc-bench-can0.service
+[Service]
+ExecStart=/usr/local/bin/pat-motor-emulator --interface can0 --physics-rate 2000 --imu-pty /dev/ttyACM0
+UNIT
+fi
 cat > "$root/usr/local/bin/rmpwbc-bench-check" <<SCRIPT
 #!/bin/sh
 # Bench only: start the robot service, look at it, stop it, report on the console, power off.
 result=PASS
 say() { echo "PKGTEST \$*"; }
 fail() { say "FAIL: \$*"; result=FAIL; }
+[ -f /etc/systemd/system/rmpwbc-bench-motors.service ] && systemctl start rmpwbc-bench-motors.service && sleep 1
 systemctl start rmpwbc-firmware.service || fail "systemctl start failed"
 sleep 3
 state=\$(systemctl is-active rmpwbc-firmware.service)
@@ -63,9 +78,14 @@ pid=\$(systemctl show -p MainPID --value rmpwbc-firmware.service)
 say "limits of pid \$pid: \$(grep -E 'Max (realtime priority|locked memory)' /proc/\$pid/limits | tr -s ' ' | tr '\n' ';')"
 grep -Eq 'Max realtime priority +90 +90' /proc/\$pid/limits || fail "LimitRTPRIO not applied"
 grep -Eq 'Max locked memory +unlimited +unlimited' /proc/\$pid/limits || fail "LimitMEMLOCK not applied"
-allowed=\$(grep Cpus_allowed_list /proc/\$pid/status | tr -d ' \t' | cut -d: -f2)
-say "cpus allowed: \$allowed"
-[ "\$allowed" = 1-2 ] || fail "CPUAffinity not applied"
+# The unit's affinity, and every thread of the process inside it (the firmware pins its own threads within it).
+say "unit: \$(systemctl show -p CPUAffinity rmpwbc-firmware.service)"
+[ "\$(systemctl show -p CPUAffinity --value rmpwbc-firmware.service)" = 1-2 ] || fail "CPUAffinity not applied"
+for task in /proc/\$pid/task/*; do
+  allowed=\$(grep Cpus_allowed_list \$task/status | tr -d ' \t' | cut -d: -f2)
+  say "thread \$(basename \$task) cpus: \$allowed"
+  case "\$allowed" in 1|2|1-2) ;; *) fail "a thread runs outside CPUs 1-2: \$allowed" ;; esac
+done
 if [ "$mode" = real ]; then
   status=\$(pat-ctl --socket /run/pat/operator.sock status)
   echo "\$status" | sed 's/^/PKGTEST pat-ctl: /'

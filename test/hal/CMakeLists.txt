@@ -7,3 +7,5 @@ rmpwbc_add_test(test_rt SOURCES test_rt.cpp LIBS rmpwbc::hal_rt rmpwbc::loop_run
 rmpwbc_add_test(test_parsers SOURCES test_parsers.cpp LIBS rmpwbc::hal_imu rmpwbc::hal_mocap LABELS hal)
 rmpwbc_add_test(test_candump_log SOURCES test_candump_log.cpp LIBS rmpwbc::hal_can rmpwbc::hal_motor rmpwbc::sim_motors
                 LABELS hal)
+rmpwbc_add_test(test_process_transports SOURCES test_process_transports.cpp
+                LIBS rmpwbc::hal_unixcan rmpwbc::hal_imu rmpwbc::hal_mocap rmpwbc::hal_rt LABELS hal)

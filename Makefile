@@ -13,8 +13,13 @@ export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 # this machine can run it (scripts/robot-isa.sh). `make bench BENCH_MARCH=` benchmarks the portable build.
 BENCH_BUILD ?= build-bench
 BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
+# The robot's package: built for the robot computer's instruction set whatever this machine runs (it is not run
+# here, only packed; the package tests run it only when this CPU can).
+PACKAGE_BUILD ?= build-package
+PACKAGE_MARCH ?= x86-64-v3
 
-.PHONY: all deps configure build test bench demo debug-test clean help collision-sweep sweep hil bench-firmware
+.PHONY: all deps configure build test bench demo debug-test clean help collision-sweep sweep hil bench-firmware \
+        kernel-test package package-test deploy
 
 all: build
 
@@ -27,6 +32,10 @@ help:
 	@echo "make sweep       the paper's push-recovery experiment at its size (10,000 trials) into out/sweep-paper/"
 	@echo "make hil         pat-firmware against the simulator (two processes, lockstep; HIL_ARGS= for pat-sim hil)"
 	@echo "make bench-firmware  pat-firmware's real-time loop for 60 s beside cyclictest (MPC thread vs inline)"
+	@echo "make kernel-test boot the PREEMPT_RT kernel under QEMU and run the SocketCAN and firmware checks on vcan"
+	@echo "make package     the robot computer's .deb (x86-64-v3) in $(PACKAGE_BUILD)/package/"
+	@echo "make package-test check the package: contents, systemd units, lintian, install in a Debian 12 root"
+	@echo "make deploy ROBOT=user@host  copy, install and restart on the robot (DRY_RUN=1 prints the steps)"
 	@echo "make clean       remove build folders"
 
 deps:
@@ -60,6 +69,26 @@ SWEEP_OUT ?= out/sweep-paper
 sweep: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target pat-sim
 	@$(BUILD)/sim_host/app/pat-sim sweep $(SWEEP_GRID) --out $(SWEEP_OUT)
+# The kernel test bench: Debian's PREEMPT_RT kernel under QEMU with vcan (scripts/kernel-test/run.sh). Builds only
+# the programs it puts into the guest (those that exist: build/kernel-test-targets.txt).
+kernel-test: configure
+	@scripts/install-deps.sh kernel
+	@cmake --build $(BUILD) -j $(JOBS) --target $$(cat $(BUILD)/kernel-test-targets.txt)
+	@scripts/kernel-test/run.sh $(BUILD)
+
+package: deps
+	@scripts/install-deps.sh package
+	@cmake -S . -B $(PACKAGE_BUILD) -DCMAKE_BUILD_TYPE=Release -DRMPWBC_MARCH=$(PACKAGE_MARCH) -DRMPWBC_BUILD_TESTS=OFF \
+	  -DRMPWBC_BUILD_BENCHMARKS=OFF -DCMAKE_SKIP_INSTALL_ALL_DEPENDENCY=ON $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
+	@JOBS=$(JOBS) scripts/package/build-package.sh $(PACKAGE_BUILD)
+
+package-test: deps
+	@scripts/install-deps.sh package
+	@scripts/package/test-package.sh $(PACKAGE_BUILD) $(PACKAGE_MARCH)
+
+# DRY_RUN=1 prints the steps without building or connecting.
+deploy: $(if $(filter 1,$(DRY_RUN)),,package)
+	@scripts/package/deploy.sh $(PACKAGE_BUILD) "$(ROBOT)"
 
 demo: build
 	@scripts/demo.sh $(BUILD)
@@ -78,4 +107,4 @@ collision-sweep: configure
 	@$(BUILD)/sim_host/app/mc-sim collision-sweep --out out/collision-sweep
 
 clean:
-	rm -rf build build-bench build-debug
+	rm -rf build build-bench build-debug build-package

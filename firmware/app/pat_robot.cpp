@@ -288,7 +288,10 @@ void PatRobot::actConnect() {
     opened = r.ok;
     if (!opened) copyText(reason_buffer_, r.message.c_str());
   } else {
-    const hal::socketcan::OpenResult r = socketcan_->open(config_.can_target);
+    // Only the motors' replies (id 0) reach the socket: the kernel drops other traffic before the tick sees it.
+    hal::socketcan::SocketCanOptions can_options;
+    can_options.accept_only_id = 0;
+    const hal::socketcan::OpenResult r = socketcan_->open(config_.can_target, can_options);
     opened = r.ok();
     if (!opened) copyText(reason_buffer_, r.message.c_str());
   }
@@ -425,8 +428,9 @@ void PatRobot::actDamping(bool is_stop) {
   }
   setDampingCommands();
   if (secondsInState() < config_.damping_duration) return;
-  // Zero torque, then exit motor mode, per motor.
+  // Zero torque, then exit motor mode, per motor; their replies are read before the bus closes.
   bus_->deactivate();
+  bus_->collectReplies(std::chrono::microseconds(config_.reply_timeout_us));
   for (auto& j : commands_out_.joints) j = io::JointCommand{};
   goOff(is_stop ? "stopped: motors off" : nullptr);
 }

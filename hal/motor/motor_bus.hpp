@@ -194,6 +194,24 @@ class MotorBus {
     return missing == 0 ? MotorBusStatus::kOk : MotorBusStatus::kStale;
   }
 
+  // Reads (and counts) the replies still on their way, waiting at most `timeout` for each next one, bounded as
+  // read() is: after deactivate(), so that the replies to the last frames are accounted for before the bus closes.
+  int collectReplies(std::chrono::microseconds timeout) {
+    const int max_frames = kJoints * settings_.max_frames_per_motor;
+    int n = 0;
+    for (; n < max_frames; ++n) {
+      can::CanFrame received;
+      const can::CanStatus status = transport_.receive(received, timeout);
+      if (status == can::CanStatus::kBadFrame) {
+        ++diagnostics_.malformed_frames;
+        continue;
+      }
+      if (status != can::CanStatus::kOk) break;
+      acceptReply(received);
+    }
+    return n;
+  }
+
   // Sets the current position of one motor as its zero (calibration; inactive only). The motor is busy for
   // about 1.5 s afterwards (data sheet).
   MotorBusStatus setZero(int joint) {

@@ -2,7 +2,7 @@
 # Installs the Debian packages the build needs, only those missing. Safe to run repeatedly.
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libode-dev libtinyxml2-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache)
+          libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache libcli11-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,10 +1,13 @@
 #include "firmware/config/config_file.hpp"
 
-#include <cerrno>
+#include <sys/stat.h>
+
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+
+#include "firmware/config/strict_number.hpp"
 
 namespace rmpwbc::config {
 namespace {
@@ -64,11 +67,28 @@ ConfigFile ConfigFile::parse(const std::string& text, const std::string& origin)
 }
 
 ConfigFile ConfigFile::load(const std::string& path) {
-  std::ifstream in(path);
+  // stat first: opening a directory "succeeds" with an empty read, /dev/zero never ends, a FIFO may block.
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) throw ConfigError(path + ": cannot open configuration file");
+  if (S_ISDIR(info.st_mode)) throw ConfigError(path + ": is a directory, not a configuration file");
+  if (!S_ISREG(info.st_mode)) {
+    throw ConfigError(path + ": is not a regular file (a device, pipe or socket), not a configuration file");
+  }
+  if (static_cast<std::size_t>(info.st_size) > kMaxFileBytes) {
+    throw ConfigError(path + ": " + std::to_string(info.st_size) + " bytes, more than a configuration file's limit of " +
+                      std::to_string(kMaxFileBytes));
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ": cannot open configuration file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse(buffer.str(), path);
+  // Bounded read even if the file grew after stat.
+  std::string text(kMaxFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxFileBytes) throw ConfigError(path + ": larger than " + std::to_string(kMaxFileBytes) + " bytes");
+  if (text.find('\0') != std::string::npos) throw ConfigError(path + ": contains NUL bytes, not a text file");
+  ConfigFile file = parse(text, path);
+  if (file.entries_.empty()) throw ConfigError(path + ": the file is empty (no 'key = value' lines)");
+  return file;
 }
 
 bool ConfigFile::has(const std::string& key) const { return entries_.count(key) != 0; }
@@ -80,20 +100,29 @@ const ConfigFile::Entry* ConfigFile::find(const std::string& key) const {
   return &it->second;
 }
 
+void ConfigFile::recordMissing(const std::string& key, const std::string& fallback) {
+  for (const MissingKey& m : missing_) {
+    if (m.key == key) return;
+  }
+  missing_.push_back(MissingKey{key, fallback});
+}
+
 void ConfigFile::fail(const Entry& entry, const std::string& key, const std::string& problem) const {
   throw ConfigError(origin_ + ":" + std::to_string(entry.line) + ": " + key + ": " + problem);
 }
 
 double ConfigFile::getDouble(const std::string& key, double fallback, double min, double max) {
   const Entry* entry = find(key);
-  if (entry == nullptr) return fallback;
-  const char* begin = entry->value.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(begin, &end);
-  if (end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value)) {
-    fail(*entry, key, "'" + entry->value + "' is not a finite number");
+  if (entry == nullptr) {
+    std::ostringstream text;
+    text << fallback;
+    recordMissing(key, text.str());
+    return fallback;
   }
+  std::string why;
+  const std::optional<double> parsed = parseStrictDouble(entry->value, why);
+  if (!parsed) fail(*entry, key, why);
+  const double value = *parsed;
   if (value < min || value > max) {
     std::ostringstream msg;
     msg << entry->value << " is outside the allowed range [" << min << ", " << max << "]";
@@ -104,12 +133,14 @@ double ConfigFile::getDouble(const std::string& key, double fallback, double min
 
 int ConfigFile::getInt(const std::string& key, int fallback, int min, int max) {
   const Entry* entry = find(key);
-  if (entry == nullptr) return fallback;
-  const char* begin = entry->value.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const long value = std::strtol(begin, &end, 10);
-  if (end == begin || *end != '\0' || errno == ERANGE) fail(*entry, key, "'" + entry->value + "' is not an integer");
+  if (entry == nullptr) {
+    recordMissing(key, std::to_string(fallback));
+    return fallback;
+  }
+  std::string why;
+  const std::optional<long> parsed = parseStrictInteger<long>(entry->value, why);
+  if (!parsed) fail(*entry, key, why);
+  const long value = *parsed;
   if (value < min || value > max) {
     fail(*entry, key,
          entry->value + " is outside the allowed range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
@@ -119,7 +150,10 @@ int ConfigFile::getInt(const std::string& key, int fallback, int min, int max) {
 
 bool ConfigFile::getBool(const std::string& key, bool fallback) {
   const Entry* entry = find(key);
-  if (entry == nullptr) return fallback;
+  if (entry == nullptr) {
+    recordMissing(key, fallback ? "true" : "false");
+    return fallback;
+  }
   if (entry->value == "true") return true;
   if (entry->value == "false") return false;
   fail(*entry, key, "'" + entry->value + "' is not a boolean (true or false)");
@@ -128,7 +162,10 @@ bool ConfigFile::getBool(const std::string& key, bool fallback) {
 std::string ConfigFile::getChoice(const std::string& key, const std::string& fallback,
                                   std::initializer_list<const char*> choices) {
   const Entry* entry = find(key);
-  if (entry == nullptr) return fallback;
+  if (entry == nullptr) {
+    recordMissing(key, fallback);
+    return fallback;
+  }
   std::string allowed;
   for (const char* choice : choices) {
     if (entry->value == choice) return entry->value;
@@ -143,6 +180,14 @@ void ConfigFile::requireAllConsumed() const {
     if (!entry.consumed) unknown += "\n  line " + std::to_string(entry.line) + ": " + key;
   }
   if (!unknown.empty()) throw ConfigError(origin_ + ": unknown keys (misspelt?):" + unknown);
+}
+
+void ConfigFile::requireAllPresent() const {
+  if (missing_.empty()) return;
+  std::string list;
+  for (const MissingKey& m : missing_) list += "\n  " + m.key + " (the default would be " + m.fallback + ")";
+  throw ConfigError(origin_ + ": " + std::to_string(missing_.size()) +
+                    " key(s) missing; a configuration must name every key the controller reads:" + list);
 }
 
 }  // namespace rmpwbc::config

@@ -4,12 +4,17 @@
 // comment. Values are numbers, booleans (true/false) or bare words. Why strict: a tuned gain that silently falls
 // back to its default because of a typo is the worst kind of configuration bug, so every key must be consumed by
 // the program (`requireAllConsumed`), every number must parse completely and lie in its documented range, and
-// every error names the file, the line and the key.
+// every error names the file, the line and the key. A key the program asks for but the file does not name is
+// recorded (`missingKeys`): `requireAllPresent` refuses such a file, so a deleted line cannot silently bring back a
+// default the robot was never tuned with. `load` refuses what is not a regular, non-empty file of bounded size
+// (a directory, /dev/null, /dev/zero, a pipe), so no read can hang or grow without limit.
 #pragma once
 
+#include <cstddef>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace rmpwbc::config {
 
@@ -23,6 +28,14 @@ class ConfigFile {
   // Parses `text`; `origin` names it in error messages (usually the path).
   static ConfigFile parse(const std::string& text, const std::string& origin);
   static ConfigFile load(const std::string& path);
+  // The largest file `load` reads: configuration files are a few kilobytes; anything bigger is not one.
+  static constexpr std::size_t kMaxFileBytes = 1 << 20;
+
+  // A key some getter asked for that the file does not contain, with the default the getter returned.
+  struct MissingKey {
+    std::string key;
+    std::string fallback;
+  };
 
   [[nodiscard]] bool has(const std::string& key) const;
   // Reads a number and checks it lies in [min, max]; returns `fallback` if the key is absent.
@@ -34,6 +47,10 @@ class ConfigFile {
                         std::initializer_list<const char*> choices);
   // Throws naming every key present in the file that no getter asked for (catches misspelt keys).
   void requireAllConsumed() const;
+  // Keys asked for but absent, in the order first asked (each once).
+  [[nodiscard]] const std::vector<MissingKey>& missingKeys() const { return missing_; }
+  // Throws naming every missing key and the default it would have taken (catches deleted lines).
+  void requireAllPresent() const;
   [[nodiscard]] const std::string& origin() const { return origin_; }
 
  private:
@@ -44,9 +61,11 @@ class ConfigFile {
   };
   const Entry* find(const std::string& key) const;
   [[noreturn]] void fail(const Entry& entry, const std::string& key, const std::string& problem) const;
+  void recordMissing(const std::string& key, const std::string& fallback);
 
   std::string origin_;
   std::map<std::string, Entry> entries_;
+  std::vector<MissingKey> missing_;
 };
 
 }  // namespace rmpwbc::config

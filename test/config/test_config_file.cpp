@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <functional>
 
 namespace rmpwbc::config {
@@ -70,6 +71,80 @@ TEST(ConfigFile, UnconsumedKeysAreReported) {
 TEST(ConfigFile, MissingFileIsAClearError) {
   EXPECT_EQ(errorOf([] { ConfigFile::load("/nonexistent/pat.cfg"); }),
             "/nonexistent/pat.cfg: cannot open configuration file");
+}
+
+}  // namespace
+}  // namespace rmpwbc::config
+
+namespace rmpwbc::config {
+namespace {
+
+std::string loadError(const std::string& path) {
+  try {
+    ConfigFile::load(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+// Not a regular, non-empty, bounded text file: refused at once (before, a directory, /dev/null and an empty file
+// read as "no keys" and ran on defaults, /dev/zero never returned).
+TEST(ConfigFile, RefusesWhatIsNotAConfigurationFile) {
+  EXPECT_EQ(loadError("/tmp"), "/tmp: is a directory, not a configuration file");
+  EXPECT_NE(loadError("/dev/null").find("is not a regular file"), std::string::npos);
+  EXPECT_NE(loadError("/dev/zero").find("is not a regular file"), std::string::npos);
+  const std::string empty = writeTemp("empty.cfg", "");
+  EXPECT_EQ(loadError(empty), empty + ": the file is empty (no 'key = value' lines)");
+  const std::string comments = writeTemp("comments.cfg", "# nothing but a comment\n\n");
+  EXPECT_EQ(loadError(comments), comments + ": the file is empty (no 'key = value' lines)");
+  const std::string big = writeTemp("big.cfg", std::string(ConfigFile::kMaxFileBytes + 1, '#'));
+  EXPECT_NE(loadError(big).find("more than a configuration file's limit"), std::string::npos);
+  const std::string nul = writeTemp("nul.cfg", std::string("a = 1\n\0b = 2\n", 13));
+  EXPECT_EQ(loadError(nul), nul + ": contains NUL bytes, not a text file");
+  const std::string good = writeTemp("good.cfg", "a = 1\n");
+  EXPECT_EQ(loadError(good), "");
+}
+
+// Numbers are decimal, whole and finite: no hexadecimal, no wrap-around, no trailing junk, no infinity.
+TEST(ConfigFile, NumbersAreStrictlyDecimal) {
+  auto f = ConfigFile::parse("h = 0x10\ni = 0x10\nbig = 99999999999999999999999\nplus = 1e400\ns = 1.5e-3\nn = -4\n",
+                             "x.cfg");
+  EXPECT_EQ(errorOf([&] { f.getDouble("h", 0, -1e9, 1e9); }), "x.cfg:1: h: '0x10' is not a finite number");
+  EXPECT_EQ(errorOf([&] { f.getInt("i", 0, -100, 100); }), "x.cfg:2: i: '0x10' is not an integer");
+  EXPECT_NE(errorOf([&] { f.getInt("big", 0, 0, 100); }).find("x.cfg:3: big: '99999999999999999999999' is out of range"),
+            std::string::npos);
+  EXPECT_EQ(errorOf([&] { f.getDouble("plus", 0, 0, 1e9); }), "x.cfg:4: plus: '1e400' is not a finite number");
+  EXPECT_DOUBLE_EQ(f.getDouble("s", 0, 0, 1), 1.5e-3);
+  EXPECT_EQ(f.getInt("n", 0, -10, 10), -4);
+}
+
+// A key the program reads but the file lacks is recorded with its default; requireAllPresent refuses the file.
+TEST(ConfigFile, MissingKeysAreRecordedAndRefused) {
+  auto f = ConfigFile::parse("[gait]\nperiod = 0.4\n", "x.cfg");
+  EXPECT_DOUBLE_EQ(f.getDouble("gait.period", 0.6, 0.1, 5.0), 0.4);
+  EXPECT_DOUBLE_EQ(f.getDouble("gait.load", 0.02, 0.0, 1.0), 0.02);
+  EXPECT_EQ(f.getInt("mpc.steps", 10, 1, 20), 10);
+  EXPECT_TRUE(f.getBool("mpc.enabled", true));
+  EXPECT_EQ(f.getChoice("tvr.region", "extended", {"conservative", "extended"}), "extended");
+  f.getDouble("gait.load", 0.02, 0.0, 1.0);  // asked twice, listed once
+  ASSERT_EQ(f.missingKeys().size(), 4u);
+  EXPECT_EQ(f.missingKeys()[0].key, "gait.load");
+  EXPECT_EQ(f.missingKeys()[0].fallback, "0.02");
+  EXPECT_EQ(f.missingKeys()[3].fallback, "extended");
+  EXPECT_EQ(errorOf([&] { f.requireAllPresent(); }),
+            "x.cfg: 4 key(s) missing; a configuration must name every key the controller reads:\n"
+            "  gait.load (the default would be 0.02)\n  mpc.steps (the default would be 10)\n"
+            "  mpc.enabled (the default would be true)\n  tvr.region (the default would be extended)");
+  auto complete = ConfigFile::parse("a = 1\n", "y.cfg");
+  complete.getDouble("a", 0, 0, 2);
+  EXPECT_NO_THROW(complete.requireAllPresent());
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -66,7 +68,7 @@ ConfigFile ConfigFile::parse(const std::string& text, const std::string& origin)
   return file;
 }
 
-ConfigFile ConfigFile::load(const std::string& path) {
+ConfigFile ConfigFile::load(const std::string& path, std::string* text_out) {
   // stat first: opening a directory "succeeds" with an empty read, /dev/zero never ends, a FIFO may block.
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) throw ConfigError(path + ": cannot open configuration file");
@@ -88,6 +90,7 @@ ConfigFile ConfigFile::load(const std::string& path) {
   if (text.find('\0') != std::string::npos) throw ConfigError(path + ": contains NUL bytes, not a text file");
   ConfigFile file = parse(text, path);
   if (file.entries_.empty()) throw ConfigError(path + ": the file is empty (no 'key = value' lines)");
+  if (text_out != nullptr) *text_out = std::move(text);
   return file;
 }
 
@@ -114,9 +117,10 @@ void ConfigFile::fail(const Entry& entry, const std::string& key, const std::str
 double ConfigFile::getDouble(const std::string& key, double fallback, double min, double max) {
   const Entry* entry = find(key);
   if (entry == nullptr) {
-    std::ostringstream text;
-    text << fallback;
-    recordMissing(key, text.str());
+    // Shortest text that reads back as the same double, so the message shows the default exactly.
+    std::array<char, 32> text{};
+    const auto written = std::to_chars(text.data(), text.data() + text.size(), fallback);
+    recordMissing(key, std::string(text.data(), written.ptr));
     return fallback;
   }
   std::string why;

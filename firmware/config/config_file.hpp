@@ -27,7 +27,8 @@ class ConfigFile {
  public:
   // Parses `text`; `origin` names it in error messages (usually the path).
   static ConfigFile parse(const std::string& text, const std::string& origin);
-  static ConfigFile load(const std::string& path);
+  // Reads and parses the file at `path`; if `text` is given it receives the file's text (a sweep keeps a copy).
+  static ConfigFile load(const std::string& path, std::string* text = nullptr);
   // The largest file `load` reads: configuration files are a few kilobytes; anything bigger is not one.
   static constexpr std::size_t kMaxFileBytes = 1 << 20;
 

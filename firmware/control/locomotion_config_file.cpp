@@ -116,7 +116,10 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
           ? SwingJointTargets::kAcceleration
           : SwingJointTargets::kKinematics;
   // [body]
-  c.body_height = f.getDouble("body.height", c.body_height, 0.1, 1.0);
+  // Range from Pat's legs (DATASHEET.md, pat.urdf): base to hip 0.068 m + thigh 0.2085 m + shank 0.23 m = 0.507 m
+  // with a straight knee, where the leg Jacobian is singular; 0.48 m keeps a knee bend. Below 0.30 m the base is
+  // within 5 cm of the fall criterion (0.25 m).
+  c.body_height = f.getDouble("body.height", c.body_height, 0.30, 0.48);
   c.body_lip_feedforward = f.getBool("body.lip_feedforward", c.body_lip_feedforward);
   c.body_xy_servo_to_support = f.getBool("body.xy_servo_to_support", c.body_xy_servo_to_support);
   // [estimator]
@@ -136,6 +139,8 @@ LocomotionConfig loadLocomotionConfig(const std::string& path) {
   LocomotionConfig c;
   readLocomotionConfig(file, c);
   file.requireAllConsumed();
+  // Complete or refused: a deleted line must not bring back a default (gait.period's default makes Pat fall).
+  file.requireAllPresent();
   return c;
 }
 

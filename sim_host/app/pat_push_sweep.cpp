@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "firmware/config/strict_number.hpp"
 #include "firmware/control/locomotion_config_file.hpp"
 #include "firmware/gait/gait_scheduler.hpp"
 #include "sim_host/simulation/simulation.hpp"
@@ -36,14 +37,10 @@ std::vector<std::string> splitList(const std::string& text, char separator) {
 }
 
 double parseFiniteNumber(const std::string& flag, const std::string& whole, const std::string& text) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(begin, &end);
-  if (text.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-    throw std::invalid_argument(flag + ": '" + text + "' in '" + whole + "' is not a finite number");
-  }
-  return v;
+  std::string why;
+  const std::optional<double> v = config::parseStrictDouble(text, why);  // decimal only: no hex, no inf
+  if (!v) throw std::invalid_argument(flag + ": '" + text + "' in '" + whole + "' is not a finite number");
+  return *v;
 }
 
 std::string lowercase(std::string s) {
@@ -243,14 +240,11 @@ PushSweepPlan planPushSweep(const PushSweep& sweep) {
   PushSweepPlan plan;
   plan.sweep = sweep;
   plan.config_path = sweep.config_path.empty() ? std::string(RMPWBC_DEFAULT_CONFIG) : sweep.config_path;
-  std::ifstream file(plan.config_path, std::ios::binary);
-  if (!file) throw std::invalid_argument(plan.config_path + ": cannot open configuration file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  plan.config_text = text.str();
-  config::ConfigFile parsed = config::ConfigFile::parse(plan.config_text, plan.config_path);
+  // The same checks as every configuration read (regular, bounded, non-empty, complete), keeping the text.
+  config::ConfigFile parsed = config::ConfigFile::load(plan.config_path, &plan.config_text);
   control::readLocomotionConfig(parsed, plan.config);
   parsed.requireAllConsumed();
+  parsed.requireAllPresent();
   plan.gait = plan.config.gait;
   plan.instant_times = pushInstantTimes(plan.gait, LocomotionScenarioOptions{}.step_start,
                                         SimulationSettings{}.control_period, sweep.cycle_after);
@@ -443,14 +437,12 @@ std::vector<PushStrategy> parsePushStrategies(const std::string& flag, const std
 }
 
 int parseCount(const std::string& flag, const std::string& text, int max) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(begin, &end, 10);
-  if (text.empty() || end == begin || *end != '\0' || errno == ERANGE || v < 1 || v > max) {
+  std::string why;
+  const std::optional<long long> v = config::parseStrictInteger<long long>(text, why);
+  if (!v || *v < 1 || *v > max) {
     throw std::invalid_argument(flag + " needs an integer in [1, " + std::to_string(max) + "], got '" + text + "'");
   }
-  return static_cast<int>(v);
+  return static_cast<int>(*v);
 }
 
 }  // namespace rmpwbc::sim

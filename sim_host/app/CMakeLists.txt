@@ -9,5 +9,8 @@ target_link_libraries(rmpwbc_pat_scenarios PUBLIC rmpwbc::sim rmpwbc::sim_stand 
 target_compile_definitions(rmpwbc_pat_scenarios PRIVATE
                            RMPWBC_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/sim_host/config/pat.cfg")
 
-add_executable(pat-sim pat_sim_main.cpp)
-target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios)
+# pat-sim: one CLI11 subcommand per scenario, each in its own pat_sim_<name>_command.cpp (pat_sim_commands.hpp).
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(pat-sim pat_sim_main.cpp pat_sim_cli.cpp pat_sim_locomotion_command.cpp pat_sim_step_command.cpp
+               pat_sim_push_command.cpp pat_sim_stand_command.cpp pat_sim_sweep_command.cpp)
+target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios CLI11::CLI11)

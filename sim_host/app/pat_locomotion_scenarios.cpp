@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -89,6 +90,7 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
     if (s.time() > 0.5 && !s.fall().fallen()) {
       r.max_height_error = std::max(r.max_height_error, std::abs(s.q()[2] - config.body_height));
       r.max_yaw = std::max(r.max_yaw, std::abs(yaw));
+      ++r.tracking_ticks;
     }
     for (int f = 0; f < 2; ++f) {
       if (!was_contact[f] && st.in_contact[f]) {
@@ -136,6 +138,10 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
     return !(over && s.time() > since + 0.5);
   });
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (r.tracking_ticks == 0) {
+    r.max_height_error = std::numeric_limits<double>::quiet_NaN();
+    r.max_yaw = std::numeric_limits<double>::quiet_NaN();
+  }
   r.simulated_time = sim->time();
   r.real_time_factor = r.wall_time > 0.0 ? r.simulated_time / r.wall_time : 0.0;
   r.fallen = sim->fall().fallen();
@@ -176,6 +182,7 @@ void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const Locomotion
   j.set("crossing_steps", static_cast<long long>(r.crossing_steps));
   j.set("max_height_error_m", r.max_height_error);
   j.set("max_yaw_rad", r.max_yaw);
+  j.set("tracking_ticks", static_cast<long long>(r.tracking_ticks));
   j.set("max_touchdown_error_m", r.max_touchdown_error);
   j.set("self_collisions", static_cast<long long>(r.self_collisions));
   j.set("max_penetration_m", r.max_penetration);

@@ -53,8 +53,11 @@ struct LocomotionScenarioResult {
   double safety_time = -1.0;
   std::vector<Touchdown> touchdowns;
   int crossing_steps = 0;
-  double max_height_error = 0.0;      // m, true base height vs command, after the first 0.5 s
-  double max_yaw = 0.0;               // rad
+  // m, true base height vs command and rad, |yaw|, over the ticks after the first 0.5 s until a fall; NaN (JSON
+  // null, printed "not measured") when there was no such tick: a summary never shows a figure it did not measure.
+  double max_height_error = 0.0;
+  double max_yaw = 0.0;
+  std::int64_t tracking_ticks = 0;    // how many ticks the two maxima are taken over
   double max_touchdown_error = 0.0;   // m, horizontal distance of a landing from its planned footstep
   std::uint64_t self_collisions = 0;  // shank/thigh capsule contacts begun
   double max_penetration = 0.0;       // m

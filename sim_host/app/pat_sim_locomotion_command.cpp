@@ -1,0 +1,53 @@
+// What pat-sim step and push share: their common options and the run with its printed summary.
+#include <cmath>
+#include <cstdio>
+
+#include "sim_host/app/pat_sim_commands.hpp"
+
+namespace rmpwbc::sim::cli {
+
+void addLocomotionOptions(CLI::App& app, LocomotionCommandOptions& o) {
+  addReal(app, "--duration", o.scenario.duration, "simulated time in s (default 10)", 0.002, 3600.0);
+  addSeed(app, o.scenario.seed);
+  app.add_option("--config", o.scenario.config_path,
+                 "controller configuration (default: the source tree's sim_host/config/pat.cfg)")
+      ->type_name("FILE");
+  app.add_flag("--true-state", o.scenario.true_state,
+               "feed the controller the simulator's true state instead of the estimate");
+  app.add_option("--out", o.out, "write <scenario>.csv, .json, .svg and <scenario>_feet.svg into this folder")
+      ->type_name("FOLDER");
+}
+
+int runLocomotionCommand(const LocomotionCommandOptions& options) {
+  const LocomotionScenarioOptions& lo = options.scenario;
+  if (!options.out.empty()) prepareOutputFolder(options.out);
+  const LocomotionScenarioResult r = runLocomotionScenario(lo);
+  if (!options.out.empty()) writeLocomotionOutputs(lo, r, options.out);
+  const bool push = lo.scenario == "push";
+  std::printf("%s%s%s: %s after %.3f s simulated (%.2f s wall, real-time factor %.1f), %s state\n",
+              lo.scenario.c_str(), push ? " " : "", push ? toString(lo.strategy) : "",
+              r.success() ? "recovered" : (r.fallen || r.safety_stop) ? "FAILED" : "collided", r.simulated_time,
+              r.wall_time, r.real_time_factor, lo.true_state ? "true" : "estimated");
+  if (push) {
+    std::printf("  push %.1f N at %.1f deg for %.3f s from t = %.3f s\n", lo.push_force, lo.push_direction_deg,
+                lo.push_duration, lo.push_start);
+  }
+  if (r.fallen) std::printf("  fell (base below 0.25 m) at %.3f s\n", r.fall_time);
+  if (r.safety_stop) std::printf("  safety stop at %.3f s: %s\n", r.safety_time, r.safety_reason.c_str());
+  std::printf("  touchdowns %zu (crossing steps %d), max touchdown error %.3f m\n", r.touchdowns.size(),
+              r.crossing_steps, r.max_touchdown_error);
+  if (std::isnan(r.max_height_error)) {
+    std::printf("  max |base height - command|, max |yaw|: not measured (no tick after 0.5 s before the fall)\n");
+  } else {
+    std::printf("  max |base height - command| %.3f m, max |yaw| %.3f rad\n", r.max_height_error, r.max_yaw);
+  }
+  std::printf("  leg self-collisions %llu (deepest %.4f m, min clearance %.4f m)\n",
+              static_cast<unsigned long long>(r.self_collisions), r.max_penetration, r.min_capsule_clearance);
+  if (!options.out.empty()) {
+    std::printf("  wrote %s/%s.{csv,json,svg} and %s_feet.svg\n", options.out.c_str(), lo.scenario.c_str(),
+                lo.scenario.c_str());
+  }
+  return r.success() ? 0 : 1;
+}
+
+}  // namespace rmpwbc::sim::cli

@@ -117,6 +117,16 @@ int runCommandLine(const std::string& program, const std::string& description,
     std::fprintf(stderr, "%s: %s\n(run %s --help for usage)\n", who.c_str(), message.c_str(), who.c_str());
     return 2;
   };
+  // An unknown first word is a misspelt scenario: say which exist (CLI11 would only say one is required).
+  if (argc >= 2 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const Command& c : commands) {
+      known = known || c.app->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + c.app->get_name();
+    }
+    if (!known) return usage(std::string("unknown scenario '") + argv[1] + "' (available: " + names + ")");
+  }
   try {
     root.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

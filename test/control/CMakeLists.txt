@@ -26,3 +26,7 @@ if(RMPWBC_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RMPWBC_SANITI
 else()
   message(STATUS "TickInstructionBudget not registered (needs valgrind and a portable Release build)")
 endif()
+# pat-sim's command line (issue 18): every misread, ignored or hanging input of the issue is a clear exit-2 error.
+rmpwbc_add_test(test_pat_sim_command_line SOURCES test_pat_sim_command_line.cpp LABELS control)
+target_compile_definitions(test_pat_sim_command_line PRIVATE RMPWBC_PAT_SIM="$<TARGET_FILE:pat-sim>")
+add_dependencies(test_pat_sim_command_line pat-sim)

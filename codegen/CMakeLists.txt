@@ -13,7 +13,8 @@ add_library(rmpwbc::urdf ALIAS rmpwbc_urdf)
 target_link_libraries(rmpwbc_urdf PUBLIC rmpwbc_options PRIVATE tinyxml2::tinyxml2)
 
 add_executable(rmpwbc-codegen generator/main.cpp generator/model_emitter.cpp generator/expression_graph.cpp)
-target_link_libraries(rmpwbc-codegen PRIVATE rmpwbc_urdf)
+find_package(CLI11 CONFIG REQUIRED)
+target_link_libraries(rmpwbc-codegen PRIVATE rmpwbc_urdf CLI11::CLI11)
 # GCC 12 reports false -Wrestrict errors inside libstdc++ for `"literal" + std::string` (GCC bug 105329).
 set(RMPWBC_HOST_TOOL_OPTIONS $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 target_compile_options(rmpwbc_urdf PRIVATE ${RMPWBC_HOST_TOOL_OPTIONS})

@@ -4,17 +4,24 @@
 //   echo '{"robot":"pat","q":[...],"v":[...]}' | model-eval
 //
 // Input and output are documented in codegen/README.md. Exit status: 0 ok, 1 bad input, 2 bad command line.
+// Input limits (so the output is never silently non-finite): numbers decimal and finite, |base position| and
+// |joint angle| at most 1e3 (m, rad), |velocity| at most 1e4 (m/s, rad/s), the quaternion's norm within
+// [1e-3, 1e3] (normalised, with a warning, when not 1), stdin at most 1 MiB; an output that is still not finite
+// is an error, never a JSON `null`.
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "codegen/reference/reference_model.hpp"
+#include "firmware/config/strict_number.hpp"
 #include "rmpwbc/robots/mini_cheetah_model.hpp"
 #include "rmpwbc/robots/pat_model.hpp"
 
@@ -26,11 +33,18 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+constexpr double kMaxPosition = 1e3;       // m or rad: beyond, sin/cos lose all precision
+constexpr double kMaxVelocity = 1e4;       // m/s or rad/s: beyond, the bias terms (v^2) approach overflow
+constexpr std::size_t kMaxStdinBytes = 1 << 20;
+
+std::string shortNumber(double x) {
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+
 int usage(const std::string& why) {
-  std::cerr << "model-eval: " << why << "\n"
-            << "usage: model-eval <robot> --q \"<nq numbers>\" [--v \"<nv numbers>\"] [--reference] [--compact]\n"
-            << "       model-eval [--reference] [--compact] < {\"robot\": \"pat\", \"q\": [...], \"v\": [...]}\n"
-            << "robots: pat, mini_cheetah. Numbers separated by spaces and/or commas; v defaults to zeros.\n";
+  std::cerr << "model-eval: " << why << "\n(run model-eval --help for usage)\n";
   return 2;
 }
 
@@ -43,10 +57,10 @@ std::vector<double> parseList(const std::string& text, const char* what) {
   std::istringstream in(t);
   std::string tok;
   while (in >> tok) {
-    char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (end == tok.c_str() || *end != '\0') throw InputError(std::string(what) + ": malformed number '" + tok + "'");
-    out.push_back(x);
+    std::string why;
+    const std::optional<double> x = rmpwbc::config::parseStrictDouble(tok, why);  // decimal, finite, whole token
+    if (!x) throw InputError(std::string(what) + ": malformed number '" + tok + "' (" + why + ")");
+    out.push_back(*x);
   }
   return out;
 }
@@ -59,6 +73,17 @@ std::vector<double> jsonList(const json& j, const char* what) {
     out.push_back(x.get<double>());
   }
   return out;
+}
+
+// True if every number in `j` is finite (nlohmann writes NaN and inf as null: a silent loss).
+bool allFinite(const json& j) {
+  if (j.is_number_float()) return std::isfinite(j.get<double>());
+  if (j.is_array() || j.is_object()) {
+    for (const auto& x : j) {
+      if (!allFinite(x)) return false;
+    }
+  }
+  return true;
 }
 
 template <class M>
@@ -107,8 +132,23 @@ json evaluate(const std::vector<double>& qin, const std::vector<double>& vin, co
   for (int k = 0; k < Robot::kNq; ++k) q[k] = qin[static_cast<std::size_t>(k)];
   for (int k = 0; k < Robot::kNv; ++k) v[k] = vin[static_cast<std::size_t>(k)];
   if (!q.allFinite() || !v.allFinite()) throw InputError("q and v must be finite numbers");
-  const double qn = q.template segment<4>(3).norm();
+  for (int k = 0; k < Robot::kNq; ++k) {
+    if ((k < 3 || k >= 7) && std::abs(q[k]) > kMaxPosition) {
+      throw InputError("q[" + std::to_string(k) + "] = " + shortNumber(q[k]) + " is beyond +-1e3 (m or rad)");
+    }
+  }
+  for (int k = 0; k < Robot::kNv; ++k) {
+    if (std::abs(v[k]) > kMaxVelocity) {
+      throw InputError("v[" + std::to_string(k) + "] = " + shortNumber(v[k]) + " is beyond +-1e4 (m/s or rad/s)");
+    }
+  }
+  // stableNorm: the plain norm of a 1e300 quaternion overflows to inf and normalises it to NaN.
+  const double qn = q.template segment<4>(3).stableNorm();
   if (qn < 1e-6) throw InputError("the base quaternion (q[3..6]) is zero");
+  if (qn < 1e-3 || qn > 1e3) {
+    throw InputError("the base quaternion (q[3..6]) has norm " + shortNumber(qn) +
+                     ", outside [1e-3, 1e3]: not a rotation written with a scale error");
+  }
   if (std::abs(qn - 1.0) > 1e-9) {
     warnings.push_back("the base quaternion had norm " + std::to_string(qn) + " and was normalised");
     q.template segment<4>(3) /= qn;
@@ -209,29 +249,31 @@ json evaluate(const std::vector<double>& qin, const std::vector<double>& vin, co
 }  // namespace
 
 int main(int argc, char** argv) {
+  CLI::App app(
+      "model-eval: evaluates a generated robot model (pat, mini_cheetah) at one state and prints JSON: mass matrix, "
+      "bias, gravity, frames, Jacobians, Jdot*qdot (codegen/README.md). The state comes from --q/--v or, without "
+      "--q, as a JSON object {\"robot\", \"q\", \"v\"} on stdin (at most 1 MiB).",
+      "model-eval");
+  app.footer("Numbers separated by spaces and/or commas; v defaults to zeros. Limits: |position|, |joint angle| <= "
+             "1e3, |velocity| <= 1e4, quaternion norm in [1e-3, 1e3]. Exit 0 ok, 1 bad input, 2 bad command line.");
   std::string robot, q_text, v_text;
-  bool have_q = false, have_v = false, use_reference = false, compact = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--q" || a == "--v") {
-      if (i + 1 >= argc) return usage(a + " needs a list of numbers");
-      (a == "--q" ? q_text : v_text) = argv[++i];
-      (a == "--q" ? have_q : have_v) = true;
-    } else if (a == "--reference") {
-      use_reference = true;
-    } else if (a == "--compact") {
-      compact = true;
-    } else if (a == "--help" || a == "-h") {
-      usage("help");
-      return 0;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage("unknown option '" + a + "'");
-    } else if (robot.empty()) {
-      robot = a;
-    } else {
-      return usage("unexpected argument '" + a + "'");
-    }
+  bool use_reference = false, compact = false;
+  app.add_option("robot", robot, "pat or mini_cheetah (with --q)");
+  CLI::Option* q_option = app.add_option("--q", q_text, "nq numbers: base position, quaternion x y z w, joints");
+  CLI::Option* v_option = app.add_option("--v", v_text, "nv numbers: base linear, base angular, joint rates")
+                              ->needs(q_option);
+  app.add_flag("--reference", use_reference, "evaluate the run-time reference model from the URDF instead");
+  app.add_flag("--compact", compact, "one-line JSON");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    return usage(e.what());
   }
+  const bool have_q = q_option->count() > 0;
+  bool have_v = v_option->count() > 0;
   json warnings = json::array();
   try {
     std::vector<double> q, v;
@@ -240,10 +282,14 @@ int main(int argc, char** argv) {
       q = parseList(q_text, "q");
       if (have_v) v = parseList(v_text, "v");
     } else {
-      if (have_v) return usage("--v needs --q");
+      // Bounded read: an endless stdin (/dev/zero, a stuck pipe of blanks) must not grow without limit.
+      std::string text(kMaxStdinBytes + 1, '\0');
+      std::cin.read(text.data(), static_cast<std::streamsize>(text.size()));
+      text.resize(static_cast<std::size_t>(std::cin.gcount()));
+      if (text.size() > kMaxStdinBytes) throw InputError("stdin is larger than 1 MiB: not a state");
       json in;
       try {
-        in = json::parse(std::cin);
+        in = json::parse(text);
       } catch (const json::parse_error& e) {
         throw InputError(std::string("stdin is not valid JSON: ") + e.what());
       }
@@ -268,12 +314,10 @@ int main(int argc, char** argv) {
     } else {
       throw InputError("unknown robot '" + robot + "' (known: pat, mini_cheetah)");
     }
+    if (!allFinite(out)) throw InputError("the model evaluated to non-finite values at this state");
     out["warnings"] = warnings;
     for (const auto& w : warnings) std::cerr << "model-eval: warning: " << w.get<std::string>() << "\n";
     std::cout << (compact ? out.dump() : out.dump(2)) << "\n";
-  } catch (const InputError& e) {
-    std::cerr << "model-eval: error: " << e.what() << "\n";
-    return 1;
   } catch (const std::exception& e) {
     std::cerr << "model-eval: error: " << e.what() << "\n";
     return 1;

@@ -1,6 +1,7 @@
 // URDF reader for rmpwbc-codegen and the reference model. Strict on purpose: a robot description is the single
 // source of truth for the controller and the simulator, so anything doubtful stops the build with a message
 // that names the file, the element and the problem.
+#include <sys/stat.h>
 #include <tinyxml2.h>
 
 #include <Eigen/Eigenvalues>
@@ -530,11 +531,22 @@ class Parser {
 RobotTree parseUrdfString(const std::string& xml, const std::string& source) { return Parser(source).parse(xml); }
 
 RobotTree parseUrdfFile(const std::string& path) {
+  // stat first: a directory opens and reads as empty (then "malformed XML" misleads), /dev/zero never ends.
+  constexpr std::size_t kMaxUrdfBytes = 16u << 20;  // Pat's URDF is 20 kB; meshes are referenced, not inlined
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) throw UrdfError(path + ": cannot open the file");
+  if (S_ISDIR(info.st_mode)) throw UrdfError(path + ": is a directory, not a URDF file");
+  if (!S_ISREG(info.st_mode)) throw UrdfError(path + ": is not a regular file (a device, pipe or socket)");
+  if (static_cast<std::size_t>(info.st_size) > kMaxUrdfBytes) {
+    throw UrdfError(path + ": " + std::to_string(info.st_size) + " bytes, more than the 16 MiB a URDF may have");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UrdfError(path + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseUrdfString(text.str(), path);
+  std::string text(kMaxUrdfBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxUrdfBytes) throw UrdfError(path + ": more than the 16 MiB a URDF may have");
+  return parseUrdfString(text, path);
 }
 
 }  // namespace rmpwbc::codegen

@@ -99,6 +99,19 @@ TEST(modelCodegen, BadCommandLines) {
   EXPECT_EQ(run("--urdf").exit_code, 2);
   EXPECT_EQ(run("--frobnicate").exit_code, 2);
   EXPECT_EQ(run("--urdf " + kCases + "valid.urdf --struct 9bad --output " + kOut).exit_code, 2);
+  // Issue 18: names that pass as identifiers but cannot compile, and files that are not URDF files.
+  for (const char* name : {"class", "int", "Eigen", "std", "__x", "_Upper"}) {
+    const RunResult r = run("--urdf " + kCases + "valid.urdf --struct " + name + " --output " + kOut);
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.output;
+    EXPECT_NE(r.output.find(std::string("--struct '") + name + "'"), std::string::npos) << r.output;
+  }
+  const RunResult dir = run("--urdf /tmp --check");
+  EXPECT_EQ(dir.exit_code, 1) << dir.output;
+  EXPECT_NE(dir.output.find("/tmp: is a directory, not a URDF file"), std::string::npos) << dir.output;
+  const RunResult zero = run("--urdf /dev/zero --check");  // used to hang
+  EXPECT_EQ(zero.exit_code, 1) << zero.output;
+  EXPECT_NE(zero.output.find("/dev/zero: is not a regular file"), std::string::npos) << zero.output;
+  EXPECT_EQ(run("--urdf " + kCases + "valid.urdf --check --struct X").exit_code, 2);
   const RunResult check = run("--urdf " + kCases + "valid.urdf --check");
   EXPECT_EQ(check.exit_code, 0) << check.output;
   EXPECT_NE(check.output.find("ok"), std::string::npos);

@@ -111,7 +111,16 @@ TEST(modelEval, BadInputIsRejectedClearly) {
       {"", "{\"robot\": \"pat\"", "not valid JSON", 1},
       {"", "{\"robot\": \"pat\", \"q\": \"no\"}", "q must be an array of numbers", 1},
       {"", "[1, 2]", "must be a JSON object", 1},
-      {"--frobnicate", "", "unknown option", 2},
+      {"--frobnicate", "", "not expected: --frobnicate", 2},
+      // Issue 18: inputs that used to print hundreds of nulls and exit 0, or hang.
+      {"pat --q \"0 0 0.45 1e300 0 0 1 0.16 -0.46 1.2 -0.16 -0.46 1.2\"", "", "has norm 1e+300, outside [1e-3, 1e3]", 1},
+      {std::string("pat --q \"") + kStanding + "\" --v \"1e300 0 0 0 0 0 0 0 0 0 0 0\"", "",
+       "v[0] = 1e+300 is beyond +-1e4", 1},
+      {"pat --q \"0 0 0.45 0 0 0 1 0.16 -0.46 1e5 -0.16 -0.46 1.2\"", "", "q[9] = 100000 is beyond +-1e3", 1},
+      {"pat --q \"0x1 0 0.45 0 0 0 1 0.16 -0.46 1.2 -0.16 -0.46 1.2\"", "", "malformed number '0x1'", 1},
+      {"", "{\"robot\":\"pat\",\"q\":[0,0,0.45,0,0,0,1e400,0,0,0,0,0,0]}", "number overflow", 1},
+      {"< /dev/zero", "", "stdin is larger than 1 MiB", 1},
+      {"--v \"1\"", "", "--v requires --q", 2},
   };
   for (const auto& c : cases) {
     const RunResult r = run(c.args, c.stdin_text);

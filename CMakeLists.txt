@@ -12,6 +12,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(RMPWBC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RMPWBC_SANITIZE_THREAD "Build with ThreadSanitizer (make tsan-test)" OFF)
 option(RMPWBC_BUILD_TESTS "Build the test suite" ON)
 option(RMPWBC_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
 option(RMPWBC_NATIVE "Optimise for the build machine (-march=native); same as RMPWBC_MARCH=native" OFF)
@@ -51,6 +52,10 @@ endif()
 if(RMPWBC_SANITIZE)
   target_compile_options(rmpwbc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(rmpwbc_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(RMPWBC_SANITIZE_THREAD)
+  target_compile_options(rmpwbc_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(rmpwbc_options INTERFACE -fsanitize=thread)
 endif()
 
 # Adds every subfolder of the calling folder that has a CMakeLists.txt: each such folder is one module, so a new

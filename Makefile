@@ -14,7 +14,15 @@ export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 BENCH_BUILD ?= build-bench
 BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
 
-.PHONY: all deps configure build test bench demo debug-test clean help
+# make fuzz: seconds per libFuzzer target (scripts/fuzz.sh); the issue's acceptance run is FUZZ_SECONDS=600.
+FUZZ_SECONDS ?= 60
+# Sanitizer builds at -O1 (a fraction of -O0's run time, still precise reports).
+SANITIZER_FLAGS := -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g -fno-omit-frame-pointer"
+# ThreadSanitizer runs over the tests that start threads (sweep workers, parallel ODE worlds).
+TSAN_TESTS ?= test_push_sweep test_sim_world
+TSAN_PATTERN ?= PushSweep|Thread|Parallel
+
+.PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help
 
 all: build
 
@@ -22,7 +30,9 @@ help:
 	@echo "make demo        set up and run the default simulation (Pat steps in place, takes a push, recovers)"
 	@echo "make test        set up, build and run the whole test suite"
 	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
-	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/"
+	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/ (-O1)"
+	@echo "make tsan-test   the threaded tests under ThreadSanitizer in build-tsan/"
+	@echo "make fuzz        each libFuzzer target for FUZZ_SECONDS (default 60) s; corpora in test/fuzz/corpus/"
 	@echo "make clean       remove build folders"
 
 deps:
@@ -45,12 +55,20 @@ bench: deps
 	@scripts/run-benchmarks.sh $(BENCH_BUILD)
 
 debug-test: deps
-	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)
 	@cd build-debug && ctest --output-on-failure -j $(JOBS)
+
+tsan-test: deps
+	@cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE_THREAD=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build-tsan -j $(JOBS) --target $(TSAN_TESTS)
+	@cd build-tsan && TSAN_OPTIONS="halt_on_error=1" ctest --output-on-failure -j $(JOBS) -R "$(TSAN_PATTERN)"
+
+fuzz: build
+	@scripts/fuzz.sh $(FUZZ_SECONDS)
 
 demo: build
 	@scripts/demo.sh $(BUILD)
 
 clean:
-	rm -rf build build-bench build-debug
+	rm -rf build build-bench build-debug build-tsan build-fuzz

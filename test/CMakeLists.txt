@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 add_library(rmpwbc_test_support STATIC support/allocation_counter.cpp)
 target_link_libraries(rmpwbc_test_support PUBLIC rmpwbc_options GTest::gtest GTest::gtest_main)
 # The interposer must not itself be instrumented by the sanitizers' allocator replacement.
-if(RMPWBC_SANITIZE)
+if(RMPWBC_SANITIZE OR RMPWBC_SANITIZE_THREAD)
   target_compile_definitions(rmpwbc_test_support PUBLIC RMPWBC_SANITIZED=1)
 endif()
 

@@ -27,6 +27,7 @@
 #include "firmware/planning/swing_trajectory.hpp"
 #include "firmware/planning/tvr_planner.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
+#include "firmware/safety/sensor_monitor.hpp"
 #include "firmware/wbc/whole_body_controller.hpp"
 
 namespace rmpwbc::control {
@@ -88,14 +89,18 @@ class BipedLocomotionController {
   void resetSafety() { supervisor_.reset(); }
 
   // One control tick.
-  ControllerResult update(const Sensors& sensors, Commands& commands) {
-    const double t = 1e-9 * static_cast<double>(sensors.timestamp_ns);
+  ControllerResult update(const Sensors& sensors_in, Commands& commands) {
+    const double t = 1e-9 * static_cast<double>(sensors_in.timestamp_ns);
     Status& st = status_;
     st.time = t;
     st.footstep_planned = false;
     st.mpc_solved = false;
-    commands.timestamp_ns = sensors.timestamp_ns;
+    commands.timestamp_ns = sensors_in.timestamp_ns;
 
+    // Untrusted sensor values are flagged and replaced by the last good ones before anything reads them.
+    checked_sensors_ = sensors_in;
+    sensor_monitor_.check(checked_sensors_);
+    const Sensors& sensors = checked_sensors_;
     if (!started_) start(sensors);
     const gait::GaitState& gs = gait_.update(t, pending_command_);
     pending_command_ = gait::GaitCommand{};
@@ -123,6 +128,9 @@ class BipedLocomotionController {
       inputs.foot_height[f] = data_.foot_position[f].z();
     }
     inputs.controller_ok = wbc_ok;
+    inputs.estimate_finite = e.base_position.allFinite() && e.base_velocity.allFinite() && e.q.allFinite() &&
+                             e.v.allFinite();
+    inputs.base_speed = e.base_velocity.norm();
     const safety::SafetyState safety = supervisor_.update(sensors, inputs, commands);
 
     for (int f = 0; f < kFeet; ++f) {
@@ -188,6 +196,15 @@ class BipedLocomotionController {
       velocity_limits[j] = c.safety_velocity_margin * Robot::kDescription.bodies[j + 1].velocity_limit;
     }
     supervisor_.setJointVelocityLimits(velocity_limits);
+    std::array<double, kJoints> lower{}, upper{}, effort{};
+    for (int j = 0; j < kJoints; ++j) {
+      lower[j] = Robot::kDescription.bodies[j + 1].position_lower;
+      upper[j] = Robot::kDescription.bodies[j + 1].position_upper;
+      effort[j] = Robot::kDescription.bodies[j + 1].effort_limit;
+    }
+    supervisor_.setJointPositionLimits(lower, upper);
+    supervisor_.setJointEffortLimits(effort);
+    sensor_monitor_.reset();
     started_ = false;
     return nullptr;
   }
@@ -443,6 +460,8 @@ class BipedLocomotionController {
   Wbc wbc_{};
   estimation::StateEstimator<Robot> estimator_{};
   safety::SafetySupervisor<kJoints, kFeet> supervisor_{};
+  safety::SensorMonitor<kJoints> sensor_monitor_{};
+  Sensors checked_sensors_{};
 
   typename Robot::Data data_{};
   Estimate estimate_used_{};

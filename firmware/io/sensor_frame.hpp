@@ -19,6 +19,8 @@ enum SensorFault : std::uint32_t {
   kFaultMocapStale = 1u << 4,
   kFaultMocapInvalid = 1u << 5,
   kFaultBusError = 1u << 6,        // the CAN transport reported an error
+  kFaultImuFrozen = 1u << 7,       // the IMU repeats an identical sample (a hung sensor or driver)
+  kFaultJointInvalid = 1u << 8,    // a joint position, velocity or torque is NaN or Inf
 };
 
 struct ImuSample {

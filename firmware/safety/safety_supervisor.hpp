@@ -28,6 +28,9 @@ enum class FaultReason : std::uint8_t {
   kNonFiniteCommand,      // NaN or Inf in the command frame
   kJointVelocityLimit,    // a joint moves faster than its limit
   kExternalStop,          // the operator asked for a stop
+  kEstimatorDivergence,   // the state estimate is non-finite or its base speed is beyond any real motion
+  kJointPositionLimit,    // a joint is outside its URDF range (plus a margin)
+  kTorqueSaturation,      // a motor has been at its torque limit for longer than tolerated
 };
 
 const char* toString(FaultReason reason);
@@ -41,6 +44,10 @@ struct SafetyLimits {
   int max_controller_fault_ticks = 5;   // consecutive controller failures tolerated
   double damping_kd = 1.0;              // N m s/rad at every joint while damping
   double damping_duration = 2.0;        // s of damping before the motors are switched off
+  double max_base_speed = 3.0;          // m/s, estimated; Pat's fastest push recovery stays below 1.5 m/s
+  double joint_position_margin = 0.05;  // rad beyond the URDF limits before it is a fault (sensor noise, overshoot)
+  double saturation_fraction = 0.98;    // of the effort limit counts as saturated
+  int max_saturation_ticks = 100;       // consecutive saturated ticks tolerated (0.2 s: longer than a touchdown)
 };
 
 // What the supervisor looks at besides the raw frames: the estimator's and the gait's view of the robot.
@@ -53,6 +60,8 @@ struct SafetyInputs {
   std::array<double, kFeet> foot_height{};  // m, estimated, world z
   bool controller_ok = true;                // the controller's own status this tick
   bool stop_requested = false;
+  bool estimate_finite = true;              // every number of the state estimate is finite
+  double base_speed = 0.0;                  // m/s, |estimated base linear velocity|
 };
 
 struct SafetyStatus {
@@ -61,6 +70,8 @@ struct SafetyStatus {
   std::int64_t fault_time_ns = 0;
   int sensor_fault_ticks = 0;
   int controller_fault_ticks = 0;
+  int saturation_ticks = 0;
+  std::uint32_t sensor_flags = 0;  // the fault bits of the tick that tripped (or of the last tick while running)
 };
 
 template <int kJoints, int kFeet>
@@ -68,6 +79,11 @@ class SafetySupervisor {
  public:
   void setLimits(const SafetyLimits& limits) { limits_ = limits; }
   void setJointVelocityLimits(const std::array<double, kJoints>& limits) { velocity_limits_ = limits; }
+  void setJointPositionLimits(const std::array<double, kJoints>& lower, const std::array<double, kJoints>& upper) {
+    position_lower_ = lower;
+    position_upper_ = upper;
+  }
+  void setJointEffortLimits(const std::array<double, kJoints>& limits) { effort_limits_ = limits; }
   [[nodiscard]] const SafetyLimits& limits() const { return limits_; }
   void reset() { status_ = SafetyStatus{}; }
   [[nodiscard]] const SafetyStatus& status() const { return status_; }
@@ -76,6 +92,7 @@ class SafetySupervisor {
   SafetyState update(const io::SensorFrame<kJoints>& sensors, const SafetyInputs<kFeet>& inputs,
                      io::CommandFrame<kJoints>& command) {
     if (status_.state == SafetyState::kRunning) {
+      status_.sensor_flags = sensors.fault_flags;
       const FaultReason reason = check(sensors, inputs, command);
       if (reason != FaultReason::kNone) {
         status_.state = SafetyState::kDamping;
@@ -96,12 +113,16 @@ class SafetySupervisor {
                     const io::CommandFrame<kJoints>& command) {
     if (inputs.stop_requested) return FaultReason::kExternalStop;
     constexpr std::uint32_t kSensorFaults = io::kFaultJointStale | io::kFaultJointReported | io::kFaultImuStale |
-                                            io::kFaultImuInvalid | io::kFaultBusError;
+                                            io::kFaultImuInvalid | io::kFaultBusError | io::kFaultImuFrozen |
+                                            io::kFaultJointInvalid;
     status_.sensor_fault_ticks = (sensors.fault_flags & kSensorFaults) != 0 ? status_.sensor_fault_ticks + 1 : 0;
     if (status_.sensor_fault_ticks > limits_.max_sensor_fault_ticks) return FaultReason::kSensorFault;
     status_.controller_fault_ticks = inputs.controller_ok ? 0 : status_.controller_fault_ticks + 1;
     if (status_.controller_fault_ticks > limits_.max_controller_fault_ticks) return FaultReason::kControllerFault;
     // NaN compares false everywhere, so each limit is written to fail on NaN as well.
+    if (!inputs.estimate_finite || !(inputs.base_speed <= limits_.max_base_speed)) {
+      return FaultReason::kEstimatorDivergence;
+    }
     if (!(inputs.base_height >= limits_.min_base_height)) return FaultReason::kBaseTooLow;
     if (!(std::abs(inputs.roll) <= limits_.max_tilt) || !(std::abs(inputs.pitch) <= limits_.max_tilt)) {
       return FaultReason::kTiltTooLarge;
@@ -111,6 +132,17 @@ class SafetySupervisor {
         return FaultReason::kStanceFootLifted;
       }
     }
+    bool saturated = false;
+    for (int j = 0; j < kJoints; ++j) {
+      const double qj = sensors.joint_position[j];
+      if (!(qj >= position_lower_[j] - limits_.joint_position_margin) ||
+          !(qj <= position_upper_[j] + limits_.joint_position_margin)) {
+        return FaultReason::kJointPositionLimit;
+      }
+      saturated = saturated || std::abs(sensors.joint_torque[j]) >= limits_.saturation_fraction * effort_limits_[j];
+    }
+    status_.saturation_ticks = saturated ? status_.saturation_ticks + 1 : 0;
+    if (status_.saturation_ticks > limits_.max_saturation_ticks) return FaultReason::kTorqueSaturation;
     for (int j = 0; j < kJoints; ++j) {
       if (!(std::abs(sensors.joint_velocity[j]) <= velocity_limits_[j])) return FaultReason::kJointVelocityLimit;
       const io::JointCommand& c = command.joints[j];
@@ -133,6 +165,9 @@ class SafetySupervisor {
 
   SafetyLimits limits_{};
   std::array<double, kJoints> velocity_limits_ = filled(1e9);
+  std::array<double, kJoints> position_lower_ = filled(-1e9);
+  std::array<double, kJoints> position_upper_ = filled(1e9);
+  std::array<double, kJoints> effort_limits_ = filled(1e9);
   SafetyStatus status_{};
 
   static std::array<double, kJoints> filled(double value) {
@@ -153,6 +188,9 @@ inline const char* toString(FaultReason reason) {
     case FaultReason::kNonFiniteCommand: return "non-finite command";
     case FaultReason::kJointVelocityLimit: return "joint velocity limit";
     case FaultReason::kExternalStop: return "external stop";
+    case FaultReason::kEstimatorDivergence: return "estimator divergence";
+    case FaultReason::kJointPositionLimit: return "joint position limit";
+    case FaultReason::kTorqueSaturation: return "sustained torque saturation";
   }
   return "unknown";
 }

@@ -12,6 +12,7 @@ Command addStepCommand(CLI::App& root);
 Command addPushCommand(CLI::App& root);
 Command addStandCommand(CLI::App& root);
 Command addSweepCommand(CLI::App& root);
+Command addFaultsCommand(CLI::App& root);
 
 // Shared by step and push (pat_sim_locomotion_command.cpp).
 struct LocomotionCommandOptions {

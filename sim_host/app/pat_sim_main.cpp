@@ -6,5 +6,5 @@ int main(int argc, char** argv) {
   using namespace rmpwbc::sim::cli;
   return runCommandLine("pat-sim", "Pat's simulation scenarios (ODE world, emulated MIT-mode motors, the firmware's "
                                    "controller)",
-                        {addStepCommand, addPushCommand, addStandCommand, addSweepCommand}, argc, argv);
+                        {addStepCommand, addPushCommand, addStandCommand, addSweepCommand, addFaultsCommand}, argc, argv);
 }

@@ -60,6 +60,15 @@ class Simulation {
   using Sensors = io::SensorFrame<kJoints>;
   using Commands = io::CommandFrame<kJoints>;
 
+  // Fault injection: called on every sensor frame after the simulator filled it and before the controller sees it
+  // (a broken sensor, cable or driver). Not owned; nullptr (the default) leaves the frames alone.
+  class SensorFaultHook {
+   public:
+    virtual ~SensorFaultHook() = default;
+    virtual void apply(Sensors& frame, std::int64_t time_ns) = 0;
+  };
+  void setSensorFaultHook(SensorFaultHook* hook) { sensor_fault_hook_ = hook; }
+
   // What the loop runner talks to.
   class Hardware {
    public:
@@ -206,6 +215,7 @@ class Simulation {
         actuation_->read(frame, q_.template tail<kJoints>(), v_.template tail<kJoints>());
     frame.imu = imu_sample_;
     frame.mocap = mocap_sample_;
+    if (sensor_fault_hook_ != nullptr) sensor_fault_hook_->apply(frame, tick_ * control_period_ns_);
     return status;
   }
 
@@ -226,6 +236,7 @@ class Simulation {
   SelfCollisionDetector collisions_;
   FallDetector fall_;
   Hardware hardware_;
+  SensorFaultHook* sensor_fault_hook_ = nullptr;
   int substeps_ = 1;
   std::int64_t control_period_ns_ = 0;
   std::int64_t tick_ = 0;

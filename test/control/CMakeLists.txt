@@ -30,3 +30,5 @@ endif()
 rmpwbc_add_test(test_pat_sim_command_line SOURCES test_pat_sim_command_line.cpp LABELS control)
 target_compile_definitions(test_pat_sim_command_line PRIVATE RMPWBC_PAT_SIM="$<TARGET_FILE:pat-sim>")
 add_dependencies(test_pat_sim_command_line pat-sim)
+# Fault injection in the closed loop (issue 18): each fault class of the README's table gets its defined reaction.
+rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwbc::pat_scenarios LABELS control)

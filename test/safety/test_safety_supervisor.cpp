@@ -56,13 +56,25 @@ TEST(SafetySupervisor, EachFaultTripsWithItsReasonThenDampsThenSwitchesOff) {
        FaultReason::kNonFiniteCommand},
       {"velocity", [](Fixture& f) { f.sensors.joint_velocity[2] = 100.0; }, FaultReason::kJointVelocityLimit},
       {"stop", [](Fixture& f) { f.inputs.stop_requested = true; }, FaultReason::kExternalStop},
+      {"estimate nan", [](Fixture& f) { f.inputs.estimate_finite = false; }, FaultReason::kEstimatorDivergence},
+      {"estimate speed", [](Fixture& f) { f.inputs.base_speed = 3.5; }, FaultReason::kEstimatorDivergence},
+      {"estimate speed nan", [](Fixture& f) { f.inputs.base_speed = std::numeric_limits<double>::quiet_NaN(); },
+       FaultReason::kEstimatorDivergence},
+      {"joint above range", [](Fixture& f) { f.sensors.joint_position[2] = 2.0 + 0.051; },
+       FaultReason::kJointPositionLimit},
+      {"joint below range", [](Fixture& f) { f.sensors.joint_position[4] = -1.0 - 0.051; },
+       FaultReason::kJointPositionLimit},
   };
   for (const FaultCase& c : cases) {
     SCOPED_TRACE(c.name);
     Supervisor s;
     s.setJointVelocityLimits({30, 30, 30, 30, 30, 30});
+    s.setJointPositionLimits({-1, -1, -1, -1, -1, -1}, {2, 2, 2, 2, 2, 2});
     Fixture f;
+    f.sensors.joint_position.setConstant(2.0 + 0.049);  // inside the margin: no fault
     f.tick(s, 1.0);
+    ASSERT_EQ(s.status().state, SafetyState::kRunning);
+    f.sensors.joint_position.setZero();
     c.inject(f);
     f.tick(s, 1.002);
     EXPECT_EQ(s.status().state, SafetyState::kDamping);
@@ -111,6 +123,41 @@ TEST(SafetySupervisor, ToleratesBriefSensorAndControllerFaults) {
   EXPECT_EQ(s2.status().state, SafetyState::kRunning);
   g.tick(s2, 1.0);
   EXPECT_EQ(s2.status().reason, FaultReason::kControllerFault);
+}
+
+// New sensor bits (frozen IMU, non-finite joints) count as sensor faults like the old ones.
+TEST(SafetySupervisor, FrozenImuAndInvalidJointsAreSensorFaults) {
+  for (std::uint32_t bit : {static_cast<std::uint32_t>(io::kFaultImuFrozen), static_cast<std::uint32_t>(io::kFaultJointInvalid)}) {
+    Supervisor s;
+    Fixture f;
+    f.sensors.fault_flags = bit;
+    for (int i = 0; i <= s.limits().max_sensor_fault_ticks; ++i) f.tick(s, 0.002 * i);
+    EXPECT_EQ(s.status().reason, FaultReason::kSensorFault) << bit;
+    EXPECT_EQ(s.status().sensor_flags & bit, bit);
+  }
+  // Mocap loss alone never stops the robot: the controller walks on its own estimate.
+  Supervisor s;
+  Fixture f;
+  f.sensors.fault_flags = io::kFaultMocapStale | io::kFaultMocapInvalid;
+  for (int i = 0; i < 100; ++i) f.tick(s, 0.002 * i);
+  EXPECT_EQ(s.status().state, SafetyState::kRunning);
+}
+
+// Saturation is tolerated for max_saturation_ticks (touchdown peaks), a fault when it lasts longer.
+TEST(SafetySupervisor, SustainedTorqueSaturationTrips) {
+  Supervisor s;
+  s.setJointEffortLimits({10, 10, 10, 10, 10, 10});
+  Fixture f;
+  const int n = s.limits().max_saturation_ticks;
+  f.sensors.joint_torque[1] = -9.9;  // 99 % of the limit
+  for (int i = 0; i < n; ++i) f.tick(s, 0.002 * i);
+  EXPECT_EQ(s.status().state, SafetyState::kRunning);
+  f.sensors.joint_torque[1] = 9.7;  // below 98 %: the count restarts
+  f.tick(s, 0.002 * n);
+  EXPECT_EQ(s.status().saturation_ticks, 0);
+  f.sensors.joint_torque[1] = 10.0;
+  for (int i = 0; i <= n; ++i) f.tick(s, 1.0 + 0.002 * i);
+  EXPECT_EQ(s.status().reason, FaultReason::kTorqueSaturation);
 }
 
 TEST(SafetySupervisor, SwingFootMayBeHigh) {

@@ -1,0 +1,236 @@
+#include "sim_host/app/pat_fault_injection.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "firmware/control/locomotion_config_file.hpp"
+#include "sim_host/app/pat_stepping_setup.hpp"
+#include "sim_host/simulation/mit_bus_actuation.hpp"
+
+namespace rmpwbc::sim {
+namespace {
+
+using safety::FaultReason;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Sensor-side injections: applied to every frame from the injection time on.
+class SensorFault final : public PatSimulation::SensorFaultHook {
+ public:
+  SensorFault(FaultClass fault, std::int64_t start_ns) : fault_(fault), start_ns_(start_ns) {}
+  void apply(PatSimulation::Sensors& f, std::int64_t time_ns) override {
+    if (time_ns < start_ns_) return;
+    switch (fault_) {
+      case FaultClass::kImuSilent: f.imu.valid = false; break;
+      case FaultClass::kImuGarbage:  // what a decoder without checks would make of a corrupted packet
+        f.imu.orientation.coeffs() << 0.9, -0.7, 0.4, 0.1;
+        f.imu.angular_velocity << 1e4, -3e3, 77.0;
+        break;
+      case FaultClass::kImuFrozen:
+        if (!frozen_) {
+          held_ = f.imu;
+          frozen_ = true;
+        }
+        f.imu = held_;
+        break;
+      case FaultClass::kMocapLost: f.mocap.valid = false; break;
+      case FaultClass::kNanJointVelocity: f.joint_velocity[1] = kNaN; break;
+      case FaultClass::kNanImuRate: f.imu.angular_velocity.x() = kNaN; break;
+      case FaultClass::kNanMocap: f.mocap.position.z() = kNaN; break;
+      case FaultClass::kEstimatorDivergence:  // an accelerometer bias within the sensor's range
+        f.imu.linear_acceleration.x() += 150.0;
+        break;
+      case FaultClass::kJointPositionLimit: f.joint_position[2] += 3.0; break;  // a slipped knee encoder
+      case FaultClass::kJointVelocityLimit: f.joint_velocity[0] = 200.0; break;
+      case FaultClass::kTorqueSaturation:  // the left hip reports its effort limit (a jammed joint)
+        f.joint_torque[1] = Pat::kDescription.bodies[2].effort_limit;
+        break;
+      default: break;
+    }
+  }
+
+ private:
+  FaultClass fault_;
+  std::int64_t start_ns_;
+  bool frozen_ = false;
+  io::ImuSample held_{};
+};
+
+bool isSensorFault(FaultClass f) {
+  return f != FaultClass::kOneMotorSilent && f != FaultClass::kAllMotorsSilent && f != FaultClass::kMotorErrorCode &&
+         f != FaultClass::kBusOff && f != FaultClass::kCorruptAndForeignFrames;
+}
+
+// Motor- and bus-side injections, on the device side of the in-process CAN bus.
+void applyMotorFault(FaultClass fault, MitBusActuation<6>& act) {
+  switch (fault) {
+    case FaultClass::kOneMotorSilent: act.motors().motor(1).setResponding(false); break;
+    case FaultClass::kAllMotorsSilent:
+      for (int j = 0; j < 6; ++j) act.motors().motor(j).setResponding(false);
+      break;
+    case FaultClass::kMotorErrorCode: act.motors().motor(2).setErrorCode(0x03); break;  // e.g. over-temperature
+    case FaultClass::kBusOff: act.bus().setBusOff(true); break;
+    default: break;
+  }
+}
+
+// Every tick: a short frame, an 8-byte frame of garbage and a reply from an id no joint has.
+void injectBadFrames(MitBusActuation<6>& act) {
+  hal::can::CanFrame shorty{};
+  shorty.id = hal::motor::patJointMapping()[0].motor_id;
+  shorty.dlc = 3;
+  hal::can::CanFrame garbage{};
+  garbage.id = hal::motor::patJointMapping()[3].motor_id;
+  garbage.dlc = 8;
+  for (std::uint8_t i = 0; i < 8; ++i) garbage.data[i] = static_cast<std::uint8_t>(0xA5 ^ (i * 37));
+  hal::can::CanFrame stranger{};
+  stranger.id = 0x7E;
+  stranger.dlc = 6;
+  for (const auto& f : {shorty, garbage, stranger}) act.bus().device().send(f);
+}
+
+bool safeCommand(const io::CommandFrame<6>& c, safety::SafetyState state) {
+  for (const io::JointCommand& j : c.joints) {
+    if (j.kp != 0.0 || j.tau_ff != 0.0 || j.q_des != 0.0 || j.qd_des != 0.0) return false;
+    if (state == safety::SafetyState::kOff && (j.enable || j.kd != 0.0)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool FaultRunResult::asDefined() const {
+  if (!info.must_stop) return !detected && !fell;
+  return detected && reason == info.expected_reason && motors_safe && logged;
+}
+
+const std::vector<FaultClassInfo>& faultClasses() {
+  static const std::vector<FaultClassInfo> k = {
+      {FaultClass::kOneMotorSilent, "one-motor-silent", "left hip motor stops answering", true,
+       FaultReason::kSensorFault},
+      {FaultClass::kAllMotorsSilent, "all-motors-silent", "all six motors stop answering", true,
+       FaultReason::kSensorFault},
+      {FaultClass::kMotorErrorCode, "motor-error-code", "left knee motor reports error code 3", true,
+       FaultReason::kSensorFault},
+      {FaultClass::kBusOff, "bus-off", "CAN bus off (every send and receive fails)", true, FaultReason::kSensorFault},
+      {FaultClass::kCorruptAndForeignFrames, "corrupt-frames",
+       "every tick a 3-byte frame, an 8-byte garbage frame and a frame from unknown id 0x7E", false,
+       FaultReason::kNone},
+      {FaultClass::kImuSilent, "imu-silent", "IMU delivers no valid sample", true, FaultReason::kSensorFault},
+      {FaultClass::kImuGarbage, "imu-garbage", "IMU values decoded from a corrupt packet (non-unit quaternion, 1e4 rad/s)",
+       true, FaultReason::kSensorFault},
+      {FaultClass::kImuFrozen, "imu-frozen", "IMU repeats one identical sample", true, FaultReason::kSensorFault},
+      {FaultClass::kMocapLost, "mocap-lost", "motion capture delivers nothing", false, FaultReason::kNone},
+      {FaultClass::kNanJointVelocity, "nan-joint", "left hip velocity reads NaN", true, FaultReason::kSensorFault},
+      {FaultClass::kNanImuRate, "nan-imu", "IMU roll rate reads NaN", true, FaultReason::kSensorFault},
+      {FaultClass::kNanMocap, "nan-mocap", "motion-capture height reads NaN", false, FaultReason::kNone},
+      {FaultClass::kEstimatorDivergence, "estimator-divergence", "accelerometer x bias of +150 m/s^2", true,
+       FaultReason::kEstimatorDivergence},
+      {FaultClass::kJointPositionLimit, "joint-position-limit", "left knee encoder slips by +3 rad", true,
+       FaultReason::kJointPositionLimit},
+      {FaultClass::kJointVelocityLimit, "joint-velocity-limit", "left abduction velocity reads 200 rad/s", true,
+       FaultReason::kJointVelocityLimit},
+      {FaultClass::kTorqueSaturation, "torque-saturation", "left hip reports its effort limit continuously", true,
+       FaultReason::kTorqueSaturation},
+  };
+  return k;
+}
+
+const FaultClassInfo& faultClassByName(const std::string& name) {
+  for (const FaultClassInfo& i : faultClasses()) {
+    if (name == i.name) return i;
+  }
+  throw std::invalid_argument("unknown fault class '" + name + "'");
+}
+
+FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
+  FaultRunResult r;
+  for (const FaultClassInfo& i : faultClasses()) {
+    if (i.fault == fault) r.info = i;
+  }
+  const control::LocomotionConfig config = control::loadLocomotionConfig(RMPWBC_DEFAULT_CONFIG);
+  auto controller = std::make_unique<PatController>();
+  if (const char* error = controller->setConfig(config)) throw std::runtime_error(error);
+  auto sim = makePatSimulation(standingConfiguration({}), o.seed);
+  auto* act = dynamic_cast<MitBusActuation<6>*>(&sim->actuation());
+  if (act == nullptr) throw std::logic_error("fault injection needs the MIT-CAN actuation path");
+  const double dt = sim->settings().control_period;
+  const auto inject_ns = static_cast<std::int64_t>(std::llround(o.inject_at * 1e9));
+  SensorFault sensor_fault(fault, inject_ns);
+  if (isSensorFault(fault)) sim->setSensorFaultHook(&sensor_fault);
+  const auto ticks = static_cast<std::int64_t>(std::llround((o.inject_at + o.observe_for) / dt));
+  bool commanded = false, injected = false;
+  safety::SafetyState logged_state = safety::SafetyState::kRunning;
+  sim->run(*controller, ticks, [&](const PatSimulation& s, const control::TickRecord&) {
+    if (!commanded && s.time() >= 0.1) {
+      controller->command({gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+      commanded = true;
+    }
+    // The simulator's clock after this tick is the next tick's time: inject so the next tick sees the fault.
+    if (!injected && s.time() >= o.inject_at - 1e-9) {
+      applyMotorFault(fault, *act);
+      injected = true;
+    }
+    if (injected && fault == FaultClass::kCorruptAndForeignFrames) injectBadFrames(*act);
+    const auto& st = controller->status();
+    logged_state = st.safety;  // what the run's log (CSV column safety_state) records this tick
+    if (!r.detected && st.safety != safety::SafetyState::kRunning) {
+      r.detected = true;
+      r.reason = st.fault;
+      r.detection_delay = st.time - o.inject_at;
+      r.logged = logged_state != safety::SafetyState::kRunning && st.fault != FaultReason::kNone;
+    }
+    return true;
+  });
+  const auto& st = controller->status();
+  r.final_state = st.safety;
+  r.fell = sim->fall().fallen();
+  r.fall_time = sim->fall().fallTime();
+  r.motors_safe = r.detected && safeCommand(sim->lastCommands(), st.safety);
+  r.sensor_flags = sim->lastSensors().fault_flags;
+  r.simulated_time = sim->time();
+  return r;
+}
+
+std::string formatFaultTable(const std::vector<FaultRunResult>& results, const FaultRunOptions& o) {
+  std::string out;
+  char line[768];
+  std::snprintf(line, sizeof line,
+                "Fault injected at %.1f s of stepping in place (seed %llu), observed for %.1f s after it.\n\n",
+                o.inject_at, static_cast<unsigned long long>(o.seed), o.observe_for);
+  out += line;
+  out += "| fault | injection | detected after | reaction (supervisor reason) | end state | fell | motors safe | "
+         "in log | as defined |\n";
+  out += "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const FaultRunResult& r : results) {
+    char detected[64];
+    if (r.detected) {
+      std::snprintf(detected, sizeof detected, "%.0f ms", 1e3 * r.detection_delay);
+    } else {
+      std::snprintf(detected, sizeof detected, "not a stop");
+    }
+    char fell[48];
+    if (r.fell) {
+      std::snprintf(fell, sizeof fell, "yes, %.2f s after", r.fall_time - o.inject_at);
+    } else {
+      std::snprintf(fell, sizeof fell, "no");
+    }
+    const std::string reaction = r.detected ? std::string("stop: ") + safety::toString(r.reason)
+                                            : std::string("keeps stepping (degraded, flag 0x") +
+                                                  [&] {
+                                                    char hex[16];
+                                                    std::snprintf(hex, sizeof hex, "%x", r.sensor_flags);
+                                                    return std::string(hex);
+                                                  }() + ")";
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r.info.name,
+                  r.info.injection, detected, reaction.c_str(), safety::toString(r.final_state), fell,
+                  r.detected ? (r.motors_safe ? "yes" : "NO") : "n/a (running)",
+                  r.detected ? (r.logged ? "yes" : "NO") : "flags only", r.asDefined() ? "yes" : "NO");
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace rmpwbc::sim

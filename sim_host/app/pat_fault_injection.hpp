@@ -1,0 +1,80 @@
+// Fault injection in Pat's closed loop (controller + ODE world + MIT-CAN motor path), one fault class at a time:
+// Pat steps in place, the fault starts at `inject_at` and stays, and the run continues for `observe_for`. What is
+// recorded is what a reviewer of a fault report wants: was it detected (and how long after it began), by which
+// supervisor reason, what state the supervisor ended in, did the robot fall, were the last commands a safe
+// state (damping only or off), and was the fault in the run's log (the per-tick safety-state column).
+//
+// Where the fault enters: motor and bus faults through the emulated motors and the in-process CAN bus (the same
+// driver code as on the robot); sensor faults through the simulator's sensor hook (what a broken IMU, cable or
+// driver would hand the controller). Used by `pat-sim faults` (the README's table) and its test.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "firmware/safety/safety_supervisor.hpp"
+
+namespace rmpwbc::sim {
+
+enum class FaultClass {
+  kOneMotorSilent,
+  kAllMotorsSilent,
+  kMotorErrorCode,
+  kBusOff,
+  kCorruptAndForeignFrames,
+  kImuSilent,
+  kImuGarbage,
+  kImuFrozen,
+  kMocapLost,
+  kNanJointVelocity,
+  kNanImuRate,
+  kNanMocap,
+  kEstimatorDivergence,
+  kJointPositionLimit,
+  kJointVelocityLimit,
+  kTorqueSaturation,
+};
+
+struct FaultClassInfo {
+  FaultClass fault;
+  const char* name;         // command-line name, e.g. "one-motor-silent"
+  const char* injection;    // what is done to the robot
+  bool must_stop;           // the defined reaction is a safety stop (else: keep walking, degraded)
+  safety::FaultReason expected_reason;  // the supervisor reason a stop must give (kNone when must_stop is false)
+};
+
+// Every fault class, in table order.
+const std::vector<FaultClassInfo>& faultClasses();
+// Throws std::invalid_argument for an unknown name.
+const FaultClassInfo& faultClassByName(const std::string& name);
+
+struct FaultRunOptions {
+  std::uint64_t seed = 1;
+  double inject_at = 2.0;    // s, mid-stepping
+  double observe_for = 3.0;  // s after the injection: longer than the supervisor's 2 s damping, so "off" is seen
+};
+
+struct FaultRunResult {
+  FaultClassInfo info;
+  bool detected = false;            // the supervisor left kRunning
+  double detection_delay = -1.0;    // s from injection to the stop (-1: no stop)
+  safety::FaultReason reason = safety::FaultReason::kNone;
+  safety::SafetyState final_state = safety::SafetyState::kRunning;
+  bool fell = false;                // base below 0.25 m during the run
+  double fall_time = -1.0;
+  bool motors_safe = false;         // final commands: no stiffness, no torque; damping only or off
+  bool logged = false;              // the stop is in the run's per-tick safety-state log
+  std::uint32_t sensor_flags = 0;   // the sensor fault bits the controller saw at the end
+  double simulated_time = 0.0;
+  // The defined reaction happened: a stop with the expected reason and safe motors, or (for degrading faults) no
+  // stop and no fall.
+  [[nodiscard]] bool asDefined() const;
+};
+
+FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& options = {});
+
+// The Markdown table of the README (one row per result).
+std::string formatFaultTable(const std::vector<FaultRunResult>& results, const FaultRunOptions& options);
+
+}  // namespace rmpwbc::sim

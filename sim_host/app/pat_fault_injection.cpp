@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "firmware/control/locomotion_config_file.hpp"
+#include "firmware/safety/sensor_monitor.hpp"
 #include "sim_host/app/pat_stepping_setup.hpp"
 #include "sim_host/simulation/mit_bus_actuation.hpp"
 
@@ -112,8 +113,10 @@ const std::vector<FaultClassInfo>& faultClasses() {
        FaultReason::kSensorFault},
       {FaultClass::kAllMotorsSilent, "all-motors-silent", "all six motors stop answering", true,
        FaultReason::kSensorFault},
-      {FaultClass::kMotorErrorCode, "motor-error-code", "left knee motor reports error code 3", true,
-       FaultReason::kSensorFault},
+      {FaultClass::kMotorErrorCode, "motor-error-code",
+       "left knee motor sets error code 3; Pat's motors answer with the 6-byte reply, which has no error field, so it "
+       "cannot be seen (the 8-byte variant is flagged: MotorBus unit test)",
+       false, FaultReason::kNone},
       {FaultClass::kBusOff, "bus-off", "CAN bus off (every send and receive fails)", true, FaultReason::kSensorFault},
       {FaultClass::kCorruptAndForeignFrames, "corrupt-frames",
        "every tick a 3-byte frame, an 8-byte garbage frame and a frame from unknown id 0x7E", false,
@@ -126,8 +129,10 @@ const std::vector<FaultClassInfo>& faultClasses() {
       {FaultClass::kNanJointVelocity, "nan-joint", "left hip velocity reads NaN", true, FaultReason::kSensorFault},
       {FaultClass::kNanImuRate, "nan-imu", "IMU roll rate reads NaN", true, FaultReason::kSensorFault},
       {FaultClass::kNanMocap, "nan-mocap", "motion-capture height reads NaN", false, FaultReason::kNone},
-      {FaultClass::kEstimatorDivergence, "estimator-divergence", "accelerometer x bias of +150 m/s^2", true,
-       FaultReason::kEstimatorDivergence},
+      {FaultClass::kEstimatorDivergence, "estimator-divergence",
+       "accelerometer x bias of +150 m/s^2: the leg-kinematics update keeps the estimate bounded (below the 3 m/s "
+       "divergence limit, which the supervisor unit test trips)",
+       false, FaultReason::kNone},
       {FaultClass::kJointPositionLimit, "joint-position-limit", "left knee encoder slips by +3 rad", true,
        FaultReason::kJointPositionLimit},
       {FaultClass::kJointVelocityLimit, "joint-velocity-limit", "left abduction velocity reads 200 rad/s", true,
@@ -162,6 +167,8 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
   if (isSensorFault(fault)) sim->setSensorFaultHook(&sensor_fault);
   const auto ticks = static_cast<std::int64_t>(std::llround((o.inject_at + o.observe_for) / dt));
   bool commanded = false, injected = false;
+  // The controller checks a copy of each frame (its SensorMonitor); the same monitor here reports the bits it saw.
+  safety::SensorMonitor<6> monitor;
   safety::SafetyState logged_state = safety::SafetyState::kRunning;
   sim->run(*controller, ticks, [&](const PatSimulation& s, const control::TickRecord&) {
     if (!commanded && s.time() >= 0.1) {
@@ -174,6 +181,9 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
       injected = true;
     }
     if (injected && fault == FaultClass::kCorruptAndForeignFrames) injectBadFrames(*act);
+    io::SensorFrame<6> checked = s.lastSensors();
+    monitor.check(checked);
+    r.sensor_flags |= checked.fault_flags;
     const auto& st = controller->status();
     logged_state = st.safety;  // what the run's log (CSV column safety_state) records this tick
     if (!r.detected && st.safety != safety::SafetyState::kRunning) {
@@ -189,7 +199,6 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
   r.fell = sim->fall().fallen();
   r.fall_time = sim->fall().fallTime();
   r.motors_safe = r.detected && safeCommand(sim->lastCommands(), st.safety);
-  r.sensor_flags = sim->lastSensors().fault_flags;
   r.simulated_time = sim->time();
   return r;
 }

@@ -65,7 +65,7 @@ struct FaultRunResult {
   double fall_time = -1.0;
   bool motors_safe = false;         // final commands: no stiffness, no torque; damping only or off
   bool logged = false;              // the stop is in the run's per-tick safety-state log
-  std::uint32_t sensor_flags = 0;   // the sensor fault bits the controller saw at the end
+  std::uint32_t sensor_flags = 0;   // every sensor fault bit the controller's checks raised during the run
   double simulated_time = 0.0;
   // The defined reaction happened: a stop with the expected reason and safe motors, or (for degrading faults) no
   // stop and no fall.

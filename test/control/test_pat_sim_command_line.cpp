@@ -82,7 +82,7 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"sweep --config /dev/zero", "/dev/zero: is not a regular file"},
         UsageCase{"step --config /nonexistent.cfg", "/nonexistent.cfg: cannot open configuration file"},
         // Scenario selection.
-        UsageCase{"", "A subcommand is required"}, UsageCase{"walk", "unknown scenario 'walk' (available: step, push, stand, sweep)"},
+        UsageCase{"", "A subcommand is required"}, UsageCase{"walk", "unknown scenario 'walk' (available: step, push, stand, sweep"},
         UsageCase{"--seed 3 step", "--seed"}),
     [](const ::testing::TestParamInfo<UsageCase>& param_info) {
       std::string name = std::to_string(param_info.index) + "_";

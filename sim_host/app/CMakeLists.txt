@@ -12,5 +12,6 @@ target_compile_definitions(rmpwbc_pat_scenarios PRIVATE
 # pat-sim: one CLI11 subcommand per scenario, each in its own pat_sim_<name>_command.cpp (pat_sim_commands.hpp).
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(pat-sim pat_sim_main.cpp pat_sim_cli.cpp pat_sim_locomotion_command.cpp pat_sim_step_command.cpp
-               pat_sim_push_command.cpp pat_sim_stand_command.cpp pat_sim_sweep_command.cpp pat_sim_faults_command.cpp)
-target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios CLI11::CLI11)
+               pat_sim_push_command.cpp pat_sim_stand_command.cpp pat_sim_sweep_command.cpp pat_sim_faults_command.cpp
+               pat_sim_hil_command.cpp)
+target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios rmpwbc::hil CLI11::CLI11)

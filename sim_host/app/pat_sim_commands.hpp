@@ -13,6 +13,7 @@ Command addPushCommand(CLI::App& root);
 Command addStandCommand(CLI::App& root);
 Command addSweepCommand(CLI::App& root);
 Command addFaultsCommand(CLI::App& root);
+Command addHilCommand(CLI::App& root);
 
 // Shared by step and push (pat_sim_locomotion_command.cpp).
 struct LocomotionCommandOptions {

@@ -1,0 +1,163 @@
+// The actuation of a simulated robot whose controller is another process (hardware in the loop): the emulated
+// MIT-mode motor controllers sit on the device end of a CAN transport that the robot program opened (a UNIX-domain
+// SOCK_SEQPACKET socket or SocketCAN), exactly as the real motors sit on the robot's bus. The HIL server collects
+// each tick's frames (collect(), up to the lockstep SYNC frame), advances the world, sends the IMU and mocap
+// samples and then the replies (sendReplies()), so that the program's next read finds them all.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "hal/can/can_transport.hpp"
+#include "hal/can/lockstep_transport.hpp"
+#include "hal/motor/motor_spec.hpp"
+#include "hal/motor/mit_protocol.hpp"
+#include "sim_host/motors/emulated_motor_set.hpp"
+#include "sim_host/simulation/joint_actuation.hpp"
+
+namespace rmpwbc::sim {
+
+enum class CollectResult : std::uint8_t {
+  kSync,      // the tick's commands are complete (lockstep)
+  kIdle,      // no more frames within the timeout (real-time mode: the tick's frames so far were taken)
+  kClosed,    // the robot program closed the bus (it went OFF or exited)
+};
+
+template <int kJoints>
+class ExternalMotorActuation final : public JointActuation<kJoints> {
+ public:
+  using JointVector = Eigen::Matrix<double, kJoints, 1>;
+  using Mapping = std::array<hal::motor::JointMotorMap, static_cast<std::size_t>(kJoints)>;
+
+  ExternalMotorActuation(hal::can::CanTransport& device_side, const Mapping& mapping,
+                         const motors::EmulatedMotorSettings& settings = {})
+      : transport_(device_side), mapping_(mapping), settings_(settings) {
+    motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(transport_, mapping_, settings_);
+  }
+
+  // A fresh set of motor controllers at the joints' state, each with one reply queued (as after "enter motor
+  // mode"): the state an in-process run starts from (MitBusActuation::reset), so that a hardware-in-the-loop run
+  // released at this instant continues exactly as the in-process run does.
+  void reset(const JointVector& q, const JointVector& qd) override {
+    motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(transport_, mapping_, settings_);
+    applyAbsent();
+    hal::can::CanFrame enter;
+    for (int j = 0; j < kJoints; ++j) {
+      hal::motor::packSpecial(mapping_[static_cast<std::size_t>(j)].motor_id,
+                              hal::motor::SpecialCommand::kEnterMotorMode, enter);
+      motors_->dispatch(enter);
+    }
+    JointVector tau;
+    motors_->step(q, qd, 0.0, tau);
+    motors_->sense(q, qd);
+  }
+
+  // Not used: the robot program reads and writes the bus itself.
+  ActuationStatus read(io::SensorFrame<kJoints>&, const JointVector&, const JointVector&) override {
+    return ActuationStatus::kOk;
+  }
+  ActuationStatus write(const io::CommandFrame<kJoints>&) override { return ActuationStatus::kOk; }
+  void jointTorques(const JointVector& q, const JointVector& qd, double dt, JointVector& tau) override {
+    motors_->step(q, qd, dt, tau);
+  }
+  void endInterval(const JointVector& q, const JointVector& qd) override { motors_->sense(q, qd); }
+  [[nodiscard]] bool appliesJointFriction() const override { return true; }
+  [[nodiscard]] const char* name() const override { return "external"; }
+
+  // Takes frames until the SYNC frame (lockstep) or until none arrives within `timeout`.
+  CollectResult collect(std::chrono::microseconds timeout, bool until_sync) {
+    hal::can::CanFrame frame;
+    for (;;) {
+      const hal::can::CanStatus status = transport_.receive(frame, timeout);
+      if (status == hal::can::CanStatus::kTimeout) return CollectResult::kIdle;
+      if (status == hal::can::CanStatus::kBusError) return CollectResult::kClosed;
+      if (status != hal::can::CanStatus::kOk) continue;
+      if (hal::can::isLockstepSync(frame)) {
+        ++syncs_;
+        if (until_sync) return CollectResult::kSync;
+        continue;
+      }
+      ++frames_;
+      account(frame);
+      motors_->dispatch(frame);
+    }
+  }
+
+  // The replies; in lockstep followed by the SYNC that closes this period's answer.
+  // What the robot program put on the bus, by kind, from the moment watch() was called: what a safe shutdown
+  // must look like (damping commands, then "exit motor mode" to every motor) is read back from the bus itself.
+  struct BusAccount {
+    std::uint64_t damping_commands = 0;       // kp = 0, kd > 0, no feed-forward
+    std::uint64_t zero_torque_commands = 0;   // kp = kd = 0
+    std::uint64_t other_commands = 0;
+    std::array<std::uint32_t, static_cast<std::size_t>(kJoints)> exits{};  // "exit motor mode" per motor
+    std::uint64_t commands_after_exit = 0;    // a motor commanded again after it was told to exit: wrong
+  };
+  void watch() {
+    watching_ = true;
+    account_ = BusAccount{};
+  }
+  [[nodiscard]] const BusAccount& account() const { return account_; }
+  // Motors that never answer (a motor missing from the bus at start-up).
+  void setAbsent(int motor_id) {
+    for (int j = 0; j < kJoints; ++j) {
+      if (mapping_[static_cast<std::size_t>(j)].motor_id == motor_id) absent_[static_cast<std::size_t>(j)] = true;
+    }
+    applyAbsent();
+  }
+
+  void sendReplies(bool lockstep) {
+    motors_->sendReplies();
+    if (lockstep) {
+      hal::can::CanFrame sync;
+      sync.id = hal::can::kLockstepSyncId;
+      sync.dlc = 0;
+      transport_.send(sync);
+    }
+  }
+  motors::EmulatedMotorSet<kJoints>& motors() { return *motors_; }
+  [[nodiscard]] std::uint64_t framesTaken() const { return frames_; }
+  [[nodiscard]] std::uint64_t syncs() const { return syncs_; }
+
+ private:
+  hal::can::CanTransport& transport_;
+  Mapping mapping_;
+  motors::EmulatedMotorSettings settings_;
+  std::unique_ptr<motors::EmulatedMotorSet<kJoints>> motors_;
+  void applyAbsent() {
+    for (int j = 0; j < kJoints; ++j) {
+      if (absent_[static_cast<std::size_t>(j)]) motors_->motor(j).setResponding(false);
+    }
+  }
+
+  void account(const hal::can::CanFrame& frame) {
+    if (!watching_) return;
+    for (int j = 0; j < kJoints; ++j) {
+      const auto& m = mapping_[static_cast<std::size_t>(j)];
+      if (m.motor_id != frame.id) continue;
+      const hal::motor::SpecialCommand special = hal::motor::classifySpecial(frame);
+      if (special == hal::motor::SpecialCommand::kExitMotorMode) {
+        ++account_.exits[static_cast<std::size_t>(j)];
+      } else if (special == hal::motor::SpecialCommand::kNone) {
+        if (account_.exits[static_cast<std::size_t>(j)] > 0) ++account_.commands_after_exit;
+        hal::motor::MitCommand c;
+        if (hal::motor::unpackCommand(frame, hal::motor::motorSpec(m.type).ranges, c) != hal::motor::CodecError::kNone) return;
+        // The protocol's 12-bit steps: kp = 0 and kd = 0 decode exactly, t_ff = 0 to half a step.
+        const double t_step = (hal::motor::motorSpec(m.type).ranges.t_max - hal::motor::motorSpec(m.type).ranges.t_min) / 4095.0;
+        if (c.kp == 0.0 && c.kd == 0.0) ++account_.zero_torque_commands;
+        else if (c.kp == 0.0 && c.kd > 0.0 && std::abs(c.t_ff) <= t_step) ++account_.damping_commands;
+        else ++account_.other_commands;
+      }
+      return;
+    }
+  }
+
+  std::array<bool, static_cast<std::size_t>(kJoints)> absent_{};
+  bool watching_ = false;
+  BusAccount account_{};
+  std::uint64_t frames_ = 0;
+  std::uint64_t syncs_ = 0;
+};
+
+}  // namespace rmpwbc::sim

@@ -180,6 +180,7 @@ std::string ConfigFile::getChoice(const std::string& key, const std::string& fal
 
 std::string ConfigFile::getString(const std::string& key, const std::string& fallback) {
   const Entry* entry = find(key);
+  if (entry == nullptr) recordMissing(key, fallback);
   return entry == nullptr ? fallback : entry->value;
 }
 

@@ -18,8 +18,16 @@ BENCH_MARCH ?= $(shell scripts/robot-isa.sh)
 PACKAGE_BUILD ?= build-package
 PACKAGE_MARCH ?= x86-64-v3
 
-.PHONY: all deps configure build test bench demo debug-test clean help collision-sweep sweep hil bench-firmware \
-        kernel-test package package-test deploy
+# make fuzz: seconds per libFuzzer target (scripts/fuzz.sh); the issue's acceptance run is FUZZ_SECONDS=600.
+FUZZ_SECONDS ?= 60
+# Sanitizer builds at -O1 (a fraction of -O0's run time, still precise reports).
+SANITIZER_FLAGS := -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g -fno-omit-frame-pointer"
+# ThreadSanitizer runs over the tests that start threads (sweep workers, parallel ODE worlds).
+TSAN_TESTS ?= test_push_sweep test_sim_world
+TSAN_PATTERN ?= PushSweep|Thread|Parallel
+
+.PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep sweep hil \
+        bench-firmware kernel-test package package-test deploy
 
 all: build
 
@@ -36,6 +44,9 @@ help:
 	@echo "make package     the robot computer's .deb (x86-64-v3) in $(PACKAGE_BUILD)/package/"
 	@echo "make package-test check the package: contents, systemd units, lintian, install in a Debian 12 root"
 	@echo "make deploy ROBOT=user@host  copy, install and restart on the robot (DRY_RUN=1 prints the steps)"
+	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/ (-O1)"
+	@echo "make tsan-test   the threaded tests under ThreadSanitizer in build-tsan/"
+	@echo "make fuzz        each libFuzzer target for FUZZ_SECONDS (default 60) s; corpora in test/fuzz/corpus/"
 	@echo "make clean       remove build folders"
 
 deps:
@@ -58,7 +69,7 @@ bench: deps
 	@scripts/run-benchmarks.sh $(BENCH_BUILD)
 
 debug-test: deps
-	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)
 	@cd build-debug && ctest --output-on-failure -j $(JOBS)
 
@@ -89,6 +100,13 @@ package-test: deps
 # DRY_RUN=1 prints the steps without building or connecting.
 deploy: $(if $(filter 1,$(DRY_RUN)),,package)
 	@scripts/package/deploy.sh $(PACKAGE_BUILD) "$(ROBOT)"
+tsan-test: deps
+	@cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE_THREAD=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
+	@cmake --build build-tsan -j $(JOBS) --target $(TSAN_TESTS)
+	@cd build-tsan && TSAN_OPTIONS="halt_on_error=1" ctest --output-on-failure -j $(JOBS) -R "$(TSAN_PATTERN)"
+
+fuzz: build
+	@scripts/fuzz.sh $(FUZZ_SECONDS)
 
 demo: build
 	@scripts/demo.sh $(BUILD)
@@ -107,4 +125,4 @@ collision-sweep: configure
 	@$(BUILD)/sim_host/app/mc-sim collision-sweep --out out/collision-sweep
 
 clean:
-	rm -rf build build-bench build-debug build-package
+	rm -rf build build-bench build-debug build-package build-tsan build-fuzz

@@ -5,7 +5,7 @@
 #   install-deps.sh package    also the packaging tools and their checks (make package, its tests)
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libode-dev libtinyxml2-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache)
+          libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache libcli11-dev)
 for group in "$@"; do
   case "$group" in
     kernel) packages+=(qemu-system-x86 can-utils cpio bc) ;;

@@ -4,6 +4,6 @@ add_library(rmpwbc_hal_alloc STATIC heap_allocation_counter.cpp)
 add_library(rmpwbc::hal_alloc ALIAS rmpwbc_hal_alloc)
 target_link_libraries(rmpwbc_hal_alloc PUBLIC rmpwbc_options)
 # Under the sanitizers their allocator owns malloc: the interposer is left out and counting reports unavailable.
-if(RMPWBC_SANITIZE)
+if(RMPWBC_SANITIZE OR RMPWBC_SANITIZE_THREAD)
   target_compile_definitions(rmpwbc_hal_alloc PUBLIC RMPWBC_SANITIZED=1)
 endif()

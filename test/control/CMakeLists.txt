@@ -38,3 +38,9 @@ set_tests_properties(SlurmPushSweep PROPERTIES LABELS "control;slurm" SKIP_RETUR
 # The MPC solved outside the controller (pat-firmware's MPC thread) equals the inline closed loop bit for bit.
 rmpwbc_add_test(test_mpc_handoff SOURCES test_mpc_handoff.cpp
                 LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim LABELS control)
+# pat-sim's command line (issue 18): every misread, ignored or hanging input of the issue is a clear exit-2 error.
+rmpwbc_add_test(test_pat_sim_command_line SOURCES test_pat_sim_command_line.cpp LABELS control)
+target_compile_definitions(test_pat_sim_command_line PRIVATE RMPWBC_PAT_SIM="$<TARGET_FILE:pat-sim>")
+add_dependencies(test_pat_sim_command_line pat-sim)
+# Fault injection in the closed loop (issue 18): each fault class of the README's table gets its defined reaction.
+rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwbc::pat_scenarios LABELS control)

@@ -204,7 +204,8 @@ std::string NonRealtimeService::statusText() {
   for (int j = 0; j < kLogJoints; ++j) {
     s << "motor " << config_.joints[static_cast<std::size_t>(j)].motor_id << " ("
       << config_.joints[static_cast<std::size_t>(j)].joint_name << "): stale_now " << r.consecutive_stale[static_cast<std::size_t>(j)]
-      << "\n";
+      << " timeouts " << r.stale_reads_per_motor[static_cast<std::size_t>(j)] << " clamped "
+      << r.clamped_per_motor[static_cast<std::size_t>(j)] << "\n";
   }
   s << "imu_packets: " << r.imu_packets << " (rejected " << r.imu_rejected << ")\n";
   s << "mocap_packets: " << r.mocap_accepted << " (rejected " << r.mocap_rejected << ", lost " << r.mocap_lost << ")\n";

@@ -501,7 +501,11 @@ void PatRobot::publishRecord() {
   r.transport_errors = d.transport_errors;
   r.unknown_id_frames = d.unknown_id_frames;
   r.malformed_frames = d.malformed_frames;
-  for (int j = 0; j < kJoints; ++j) r.consecutive_stale[static_cast<std::size_t>(j)] = d.consecutive_stale[static_cast<std::size_t>(j)];
+  for (std::size_t j = 0; j < static_cast<std::size_t>(kJoints); ++j) {
+    r.consecutive_stale[j] = d.consecutive_stale[j];
+    r.stale_reads_per_motor[j] = d.stale_reads[j];
+    r.clamped_per_motor[j] = d.clamped[j];
+  }
   r.imu_packets = imu_.packets();
   r.imu_rejected = imu_.rejectedPackets();
   r.mocap_accepted = mocap_.receiver().accepted();

@@ -63,6 +63,8 @@ struct TickLogRecord {
   std::uint64_t unknown_id_frames = 0;
   std::uint64_t malformed_frames = 0;
   std::array<std::uint32_t, kLogJoints> consecutive_stale{};
+  std::array<std::uint64_t, kLogJoints> stale_reads_per_motor{};  // ticks without a reply (timeouts)
+  std::array<std::uint64_t, kLogJoints> clamped_per_motor{};      // commands with a field clamped
   std::uint64_t imu_packets = 0, imu_rejected = 0;
   std::uint64_t mocap_accepted = 0, mocap_rejected = 0, mocap_lost = 0;
 

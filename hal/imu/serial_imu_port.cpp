@@ -1,12 +1,13 @@
 #include "hal/imu/serial_imu_port.hpp"
 
 #include <fcntl.h>
-#include <poll.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+
+#include "hal/rt/wait_readable.hpp"
 
 namespace rmpwbc::hal::imu {
 namespace {
@@ -84,14 +85,7 @@ void SerialImuPort::close() {
   fd_ = -1;
 }
 
-bool SerialImuPort::waitReadable(std::int64_t timeout_us) const {
-  if (fd_ < 0) return false;
-  pollfd p{fd_, POLLIN, 0};
-  timespec wait{};
-  wait.tv_sec = static_cast<time_t>(timeout_us / 1'000'000);
-  wait.tv_nsec = static_cast<long>((timeout_us % 1'000'000) * 1000);
-  return ::ppoll(&p, 1, &wait, nullptr) > 0;
-}
+bool SerialImuPort::waitReadable(std::int64_t timeout_us) const { return rt::waitReadable(fd_, timeout_us); }
 
 ImuPollStatus SerialImuPort::poll(std::int64_t now_ns, io::ImuSample& sample) {
   if (fd_ < 0) return ImuPollStatus::kPortError;

@@ -2,12 +2,13 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
-#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+
+#include "hal/rt/wait_readable.hpp"
 
 namespace rmpwbc::hal::mocap {
 namespace {
@@ -58,14 +59,7 @@ void UdpMocapPort::close() {
   fd_ = -1;
 }
 
-bool UdpMocapPort::waitReadable(std::int64_t timeout_us) const {
-  if (fd_ < 0) return false;
-  pollfd p{fd_, POLLIN, 0};
-  timespec wait{};
-  wait.tv_sec = static_cast<time_t>(timeout_us / 1'000'000);
-  wait.tv_nsec = static_cast<long>((timeout_us % 1'000'000) * 1000);
-  return ::ppoll(&p, 1, &wait, nullptr) > 0;
-}
+bool UdpMocapPort::waitReadable(std::int64_t timeout_us) const { return rt::waitReadable(fd_, timeout_us); }
 
 MocapPollStatus UdpMocapPort::poll(std::int64_t now_ns, io::MocapSample& sample) {
   if (fd_ < 0) return MocapPollStatus::kSocketError;

@@ -160,4 +160,19 @@ int runCommandLine(const std::string& program, const std::string& description,
   }
 }
 
+Command addForwardingCommand(CLI::App& root, const std::string& name, const std::string& description,
+                             int (*run)(int argc, char** argv)) {
+  CLI::App* app = root.add_subcommand(name, description);
+  app->prefix_command();
+  app->set_help_flag();
+  return {app, [app, name, run] {
+            std::vector<std::string> args = {"pat-sim", name};
+            for (const std::string& a : app->remaining()) args.push_back(a);
+            std::vector<char*> argv;
+            for (std::string& a : args) argv.push_back(a.data());
+            argv.push_back(nullptr);
+            return run(static_cast<int>(args.size()), argv.data());
+          }};
+}
+
 }  // namespace rmpwbc::sim::cli

@@ -31,6 +31,11 @@ struct Command {
 };
 using CommandFactory = Command (*)(CLI::App& root);
 
+// A subcommand whose arguments (--help included) all go to a tool's own strict parser, `main(argc, argv)`-style,
+// as "pat-sim <name> <args...>".
+Command addForwardingCommand(CLI::App& root, const std::string& name, const std::string& description,
+                             int (*run)(int argc, char** argv));
+
 // A real number option: decimal, finite, in [min, max] (else a usage error naming the option and the range).
 CLI::Option* addReal(CLI::App& app, const std::string& name, double& target, const std::string& help, double min,
                      double max);

@@ -9,18 +9,9 @@
 namespace rmpwbc::sim::cli {
 
 Command addHilCommand(CLI::App& root) {
-  CLI::App* app = root.add_subcommand(
-      "hil", "serve the world to a separate pat-firmware process in lockstep (options: pat-sim hil --help)");
-  app->prefix_command();  // every argument goes to runHilCommand, --help included
-  app->set_help_flag();
-  return {app, [app] {
-            std::vector<std::string> args = {"pat-sim", "hil"};
-            for (const std::string& a : app->remaining()) args.push_back(a);
-            std::vector<char*> argv;
-            for (std::string& a : args) argv.push_back(a.data());
-            argv.push_back(nullptr);
-            return runHilCommand(static_cast<int>(args.size()), argv.data());
-          }};
+  return addForwardingCommand(root, "hil",
+                              "serve the world to a separate pat-firmware process in lockstep (options: pat-sim hil --help)",
+                              runHilCommand);
 }
 
 }  // namespace rmpwbc::sim::cli

@@ -103,18 +103,10 @@ Command addSweepCommand(CLI::App& root) {
 }
 
 Command addSweepMergeCommand(CLI::App& root) {
-  CLI::App* app = root.add_subcommand("sweep-merge", "merge the shards of one sweep: pat-sim sweep-merge --out <folder> "
-                                                     "<shard folder>... (options: pat-sim sweep-merge --help)");
-  app->prefix_command();  // every argument goes to runPushSweepMerge's own parser, --help included
-  app->set_help_flag();
-  return {app, [app] {
-            std::vector<std::string> args = {"pat-sim", "sweep-merge"};
-            for (const std::string& a : app->remaining()) args.push_back(a);
-            std::vector<char*> argv;
-            for (std::string& a : args) argv.push_back(a.data());
-            argv.push_back(nullptr);
-            return runPushSweepMerge(static_cast<int>(args.size()), argv.data());
-          }};
+  return addForwardingCommand(root, "sweep-merge",
+                              "merge the shards of one sweep: pat-sim sweep-merge --out <folder> <shard folder>... "
+                              "(options: pat-sim sweep-merge --help)",
+                              runPushSweepMerge);
 }
 
 }  // namespace rmpwbc::sim::cli

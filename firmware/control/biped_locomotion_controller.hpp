@@ -25,6 +25,7 @@
 #include "firmware/io/command_frame.hpp"
 #include "firmware/io/sensor_frame.hpp"
 #include "firmware/mpc/convex_mpc.hpp"
+#include "firmware/planning/quintic_polynomial.hpp"
 #include "firmware/planning/swing_trajectory.hpp"
 #include "firmware/planning/tvr_planner.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
@@ -198,6 +199,9 @@ class BipedLocomotionController {
     }
     if (!planning::SwingTrajectory::validate(c.swing)) return "invalid swing trajectory parameters";
     if (!(c.body_height > 0.1 && c.body_height < 1.0)) return "body_height must lie in (0.1, 1.0) m";
+    if (!(c.weight_shift_com_offset >= 0.0 && c.weight_shift_kp >= 0.0 && c.weight_shift_kd >= 0.0)) {
+      return "weight_shift_offset, weight_shift_kp and weight_shift_kd must be finite and >= 0";
+    }
     if (c.mpc_period_ticks < 1) return "mpc_period_ticks must be >= 1";
     // One request in flight at a time: a result must be due before the next request is posted.
     if (c.mpc_latency_ticks < 0 || c.mpc_latency_ticks >= c.mpc_period_ticks) {
@@ -269,6 +273,7 @@ class BipedLocomotionController {
     ground_height_ = 0.0;
     was_in_contact_ = {true, true};
     swing_reference_active_ = {false, false};
+    weight_shift_active_ = false;
     started_ = true;
   }
 
@@ -478,12 +483,50 @@ class BipedLocomotionController {
     c.body_position.velocity.setZero();
     c.body_position.velocity.template head<2>() = e.base_velocity.template head<2>();
     c.body_position.acceleration.template head<2>() = config_.body_lip_feedforward ? lip_accel : Eigen::Vector2d::Zero();
+    if (gs.phase == gait::PhaseKind::kWeightShift) {
+      c.body_position.acceleration.template head<2>() = weightShiftAcceleration(gs, t);
+    }
+    weight_shift_active_ = gs.phase == gait::PhaseKind::kWeightShift;
     // Collision RMPs between the capsules of the configured pairs.
     c.num_collision_pairs = config_.collision_avoidance ? config_.num_collision_pairs : 0;
     for (int i = 0; i < c.num_collision_pairs; ++i) {
       c.collision_pairs[i].capsule_a = config_.collision_pairs[i].first;
       c.collision_pairs[i].capsule_b = config_.collision_pairs[i].second;
     }
+  }
+
+  // The base's horizontal reference acceleration in the weight shift: the CoM's minimum-jerk path (planned on the
+  // shift's first tick from the CoM's state to the target, ending at rest) plus a PD on the CoM's deviation.
+  Eigen::Vector2d weightShiftAcceleration(const gait::GaitState& gs, double t) {
+    const Eigen::Vector2d com = data_.com_position.template head<2>();
+    const Eigen::Vector2d com_velocity = data_.com_velocity.template head<2>();
+    if (!weight_shift_active_) {
+      const int next_swing = gait::index(gs.phase_foot);
+      const Eigen::Vector2d stance = data_.foot_position[1 - next_swing].template head<2>();
+      const Eigen::Vector2d toward = data_.foot_position[next_swing].template head<2>() - stance;
+      const double width = toward.norm();
+      // Feet on top of each other have no "toward": then the target is the stance foot itself.
+      const Eigen::Vector2d target =
+          width > 1e-6 ? Eigen::Vector2d(stance + std::min(config_.weight_shift_com_offset, width) / width * toward)
+                       : stance;
+      // The path takes the first kWeightShiftPathFraction of the shift; the PD then holds the target, so that the
+      // tracking lag has died out and the CoM is at rest when the first foot unloads (a CoM still moving toward
+      // the stance foot at lift-off carries on past it: the robot then falls to the outside).
+      const double remaining =
+          std::max(config_.estimator.dt, kWeightShiftPathFraction * (1.0 - gs.phase_progress) * gs.phase_duration);
+      for (int a = 0; a < 2; ++a) {
+        weight_shift_path_[a] = planning::QuinticPolynomial({com[a], com_velocity[a], 0.0}, {target[a], 0.0, 0.0},
+                                                            remaining);
+      }
+      weight_shift_start_ = t;
+    }
+    Eigen::Vector2d acceleration;
+    for (int a = 0; a < 2; ++a) {
+      const planning::ScalarMotion m = weight_shift_path_[a].evaluate(t - weight_shift_start_);
+      acceleration[a] = m.acceleration + config_.weight_shift_kp * (m.position - com[a]) +
+                        config_.weight_shift_kd * (m.velocity - com_velocity[a]);
+    }
+    return acceleration;
   }
 
   void writeJointCommands(const gait::GaitState& gs, const Estimate& e, Commands& commands) {
@@ -564,6 +607,11 @@ class BipedLocomotionController {
   std::array<double, kJoints> joint_reference_q_{};
   std::array<double, kJoints> joint_reference_qd_{};
   Eigen::Vector2d reference_xy_ = Eigen::Vector2d::Zero();
+  // The weight shift before the first step (its path is planned on its first tick).
+  static constexpr double kWeightShiftPathFraction = 0.6;
+  bool weight_shift_active_ = false;
+  double weight_shift_start_ = 0.0;
+  std::array<planning::QuinticPolynomial, 2> weight_shift_path_{};
   double com_height_command_ = 0.35;
   double ground_height_ = 0.0;  // m, foot-centre height of a foot on the ground (the stance foot's, at lift-off)
   int ticks_since_mpc_ = 0;

@@ -44,6 +44,13 @@ struct LocomotionConfig {
   // and (kinematics level) a position target that puts the CoM over the support point.
   bool body_lip_feedforward = true;
   bool body_xy_servo_to_support = true;
+  // The weight shift before the first step (gait.weight_shift_duration > 0). Starting a swing with the CoM at rest
+  // midway between the feet lets it fall away from the stance foot for a whole swing; instead the CoM first
+  // follows a minimum-jerk path to weight_shift_com_offset from the first stance foot (toward the other foot),
+  // commanded as the base's horizontal reference acceleration with this PD on the CoM.
+  double weight_shift_com_offset = 0.03;  // m
+  double weight_shift_kp = 100.0;         // 1/s^2
+  double weight_shift_kd = 20.0;          // 1/s
   // Joint-level gains sent to the motors with the kinematics-level WBC's q_des, qd_des (data sheet: 5 / 1.5).
   double stance_joint_kp = 5.0;        // N m/rad
   double stance_joint_kd = 1.5;        // N m s/rad

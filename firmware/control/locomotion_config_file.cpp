@@ -28,6 +28,10 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
   c.gait.footstep_plan_fraction = f.getDouble("gait.plan_fraction", c.gait.footstep_plan_fraction, 0.0, 0.99);
   c.gait.first_swing_foot =
       f.getChoice("gait.first_swing", "right", {"left", "right"}) == "left" ? gait::Foot::kLeft : gait::Foot::kRight;
+  c.gait.weight_shift_duration = f.getDouble("gait.weight_shift", c.gait.weight_shift_duration, 0.0, 10.0);
+  c.weight_shift_com_offset = f.getDouble("gait.weight_shift_offset", c.weight_shift_com_offset, 0.0, 1.0);
+  c.weight_shift_kp = f.getDouble("gait.weight_shift_kp", c.weight_shift_kp, 0.0, 1e4);
+  c.weight_shift_kd = f.getDouble("gait.weight_shift_kd", c.weight_shift_kd, 0.0, 1e3);
   // [tvr]
   c.tvr.reversal_time = f.getDouble("tvr.reversal_time", c.tvr.reversal_time, 0.01, 2.0);
   c.tvr.kappa.x() = f.getDouble("tvr.kappa_x", c.tvr.kappa.x(), -5.0, 0.0);

@@ -17,7 +17,8 @@ GaitScheduler::GaitScheduler() {
 
 ConfigError GaitScheduler::validate(const GaitParameters& p) {
   for (double x : {p.period, p.dual_support_duration, p.unload_duration, p.load_duration, p.max_normal_force,
-                   p.min_normal_force, p.footstep_plan_fraction, p.max_speed, p.min_swing_duration}) {
+                   p.min_normal_force, p.footstep_plan_fraction, p.max_speed, p.min_swing_duration,
+                   p.weight_shift_duration}) {
     if (!finite(x)) return ConfigError::kNonFinite;
   }
   if (p.unload_duration <= 0.0 || p.load_duration <= 0.0) return ConfigError::kNonPositiveTransition;
@@ -28,6 +29,7 @@ ConfigError GaitScheduler::validate(const GaitParameters& p) {
   }
   if (p.footstep_plan_fraction < 0.0 || p.footstep_plan_fraction >= 1.0) return ConfigError::kBadPlanFraction;
   if (p.max_speed < 0.0) return ConfigError::kBadMaxSpeed;
+  if (p.weight_shift_duration < 0.0 || p.weight_shift_duration > 10.0) return ConfigError::kBadWeightShift;
   return ConfigError::kNone;
 }
 
@@ -64,6 +66,7 @@ void GaitScheduler::reset() {
   has_time_ = false;
   last_time_ = 0.0;
   cycle_start_ = 0.0;
+  shift_start_ = 0.0;
   stop_time_ = std::numeric_limits<double>::infinity();
   last_planned_swing_ = -1;
   velocity_.setZero();
@@ -111,12 +114,14 @@ std::int64_t GaitScheduler::touchdownsUpTo(Foot foot, double time) const {
 }
 
 double GaitScheduler::nextCycleBoundary(double time) const {
+  if (time < cycle_start_) return time;  // in the weight shift: nothing to finish
   const double period = parameters_.period;
   const double cycles = std::floor((time - cycle_start_) / period);
   return cycle_start_ + (cycles + 1.0) * period;
 }
 
 double GaitScheduler::nextDualSupportStart(double time) const {
+  if (time < cycle_start_) return time;  // in the weight shift: both feet are already down
   const Sample s = sample(time);
   if (s.stepping && segment_kind_[static_cast<std::size_t>(s.segment)] == PhaseKind::kDualSupport) return time;
   const double cycle_begin = cycle_start_ + static_cast<double>(s.cycle) * parameters_.period;
@@ -152,7 +157,8 @@ void GaitScheduler::applyCommand(double time, const GaitCommand& command) {
       stop_time_ = std::numeric_limits<double>::infinity();
       if (!stepping_) {
         stepping_ = true;
-        cycle_start_ = time;
+        shift_start_ = time;
+        cycle_start_ = time + parameters_.weight_shift_duration;
         last_planned_swing_ = -1;
       }
       return;
@@ -175,6 +181,14 @@ GaitState GaitScheduler::stateAt(double time) const {
   }
   if (!s.stepping) {
     out.phase_foot = parameters_.first_swing_foot;
+    if (stepping_ && time >= shift_start_ && time < cycle_start_ && time < stop_time_) {
+      out.stepping = true;
+      out.phase = PhaseKind::kWeightShift;
+      out.phase_duration = cycle_start_ - shift_start_;
+      out.phase_progress = std::clamp((time - shift_start_) / out.phase_duration, 0.0, 1.0);
+      out.commanded_velocity = velocity_;
+      out.time_to_touchdown = cycle_start_ - time + segment_start_[3];
+    }
     return out;
   }
   const auto su = static_cast<std::size_t>(s.segment);
@@ -195,6 +209,7 @@ GaitState GaitScheduler::stateAt(double time) const {
     case PhaseKind::kSwing: load = 0.0; break;
     case PhaseKind::kLoad: load = risingRamp(s.progress, parameters_.ramp_shape); break;
     case PhaseKind::kStand:
+    case PhaseKind::kWeightShift:
     case PhaseKind::kDualSupport: load = 1.0; break;
   }
   active.load_factor = load;

@@ -74,7 +74,8 @@ class GaitScheduler {
   bool stepping_ = false;
   bool has_time_ = false;
   double last_time_ = 0.0;
-  double cycle_start_ = 0.0;
+  double cycle_start_ = 0.0;  // the first cycle's start: the step command's time plus the weight shift
+  double shift_start_ = 0.0;  // the step command's time
   double stop_time_ = std::numeric_limits<double>::infinity();
   std::int64_t last_planned_swing_ = -1;
   Eigen::Vector2d velocity_ = Eigen::Vector2d::Zero();

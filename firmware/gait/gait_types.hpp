@@ -18,12 +18,15 @@ constexpr Foot otherFoot(Foot foot) { return foot == Foot::kLeft ? Foot::kRight 
 // The kind of the current phase. Every cycle is
 //   dual support, unload(first), swing(first), load(first), dual support, unload(second), swing(second), load(second)
 // where "first" is GaitParameters::first_swing_foot. During unload/load the named foot is still (or already) on the
-// ground and its normal-force bounds ramp between zero and their full values.
-enum class PhaseKind : std::uint8_t { kStand, kDualSupport, kUnload, kSwing, kLoad };
+// ground and its normal-force bounds ramp between zero and their full values. Stepping from standing begins with
+// a weight shift (GaitParameters::weight_shift_duration, both feet down) in which the controller moves the CoM
+// toward the first stance foot, so that the first swing does not start from rest between the feet.
+enum class PhaseKind : std::uint8_t { kStand, kWeightShift, kDualSupport, kUnload, kSwing, kLoad };
 
 constexpr const char* toString(PhaseKind kind) {
   switch (kind) {
     case PhaseKind::kStand: return "stand";
+    case PhaseKind::kWeightShift: return "weight shift";
     case PhaseKind::kDualSupport: return "dual support";
     case PhaseKind::kUnload: return "unload";
     case PhaseKind::kSwing: return "swing";
@@ -51,6 +54,9 @@ struct GaitParameters {
   double footstep_plan_fraction = 0.5; // swing progress at which the footstep planner is due (mid-swing)
   double max_speed = 1.3;              // m/s, commanded walking speeds are clamped to this norm
   double min_swing_duration = 0.05;    // s, anything shorter is rejected as a configuration error
+  // s, from a step command given while standing to the first cycle: both feet stay down while the controller
+  // shifts the CoM toward the first stance foot (0: the first cycle starts at the command).
+  double weight_shift_duration = 0.0;
 
   [[nodiscard]] double swingDuration() const {
     return 0.5 * period - dual_support_duration - unload_duration - load_duration;
@@ -66,6 +72,7 @@ enum class ConfigError : std::uint8_t {
   kBadForceBounds,
   kBadPlanFraction,
   kBadMaxSpeed,
+  kBadWeightShift,
   kBusy,  // parameters may only change while standing
 };
 
@@ -81,6 +88,7 @@ constexpr const char* toString(ConfigError error) {
     case ConfigError::kBadForceBounds: return "need 0 <= min_normal_force <= max_normal_force and max > 0";
     case ConfigError::kBadPlanFraction: return "footstep_plan_fraction must lie in [0, 1)";
     case ConfigError::kBadMaxSpeed: return "max_speed must be >= 0";
+    case ConfigError::kBadWeightShift: return "weight_shift_duration must lie in [0, 10] s";
     case ConfigError::kBusy: return "gait parameters can only be changed while standing";
   }
   return "unknown";
@@ -113,7 +121,7 @@ struct GaitState {
   double time = 0.0;                 // s, the tick's time given to update()
   bool stepping = false;             // false while standing
   PhaseKind phase = PhaseKind::kStand;
-  Foot phase_foot = Foot::kRight;    // the foot that unloads/swings/loads (for dual support: the next to swing)
+  Foot phase_foot = Foot::kRight;    // the foot that unloads/swings/loads (dual support, weight shift: the next to swing)
   int cycle_segment = -1;            // 0..7 within a cycle, -1 standing
   double phase_progress = 0.0;       // in [0, 1) within the current phase (0 standing)
   double phase_duration = 0.0;       // s

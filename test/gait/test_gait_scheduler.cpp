@@ -243,7 +243,53 @@ TEST(GaitScheduler, BadParametersAreRejectedWithAReason) {
   check([](GaitParameters& p) { p.min_normal_force = 200.0; }, ConfigError::kBadForceBounds);
   check([](GaitParameters& p) { p.footstep_plan_fraction = 1.0; }, ConfigError::kBadPlanFraction);
   check([](GaitParameters& p) { p.max_speed = -1.0; }, ConfigError::kBadMaxSpeed);
+  check([](GaitParameters& p) { p.weight_shift_duration = -0.1; }, ConfigError::kBadWeightShift);
+  check([](GaitParameters& p) { p.weight_shift_duration = 11.0; }, ConfigError::kBadWeightShift);
   EXPECT_NE(std::string(toString(ConfigError::kSwingTooShort)).find("swing"), std::string::npos);
+}
+
+// The weight shift delays the first cycle by its duration: both feet down, progress 0 -> 1, then the ordinary cycle
+// shifted in time (phases, touchdown counts and the MPC's schedule alike); a stand command in it stops at once.
+TEST(GaitScheduler, WeightShiftDelaysTheFirstCycle) {
+  GaitParameters p;
+  p.weight_shift_duration = 0.5;
+  GaitScheduler gait;
+  ASSERT_EQ(gait.setParameters(p), ConfigError::kNone);
+  gait.update(1.0, cmd(CommandType::kStepInPlace));
+  const auto phases = recordPhases(gait, 1.0, 1.5 + p.period);
+  ASSERT_GE(phases.size(), 9u);
+  EXPECT_EQ(phases[0].kind, PhaseKind::kWeightShift);
+  EXPECT_EQ(phases[0].foot, p.first_swing_foot);
+  EXPECT_EQ(phases[1].kind, PhaseKind::kDualSupport);
+  EXPECT_NEAR(phases[1].start, 1.5, 2 * kTick);
+  EXPECT_EQ(phases[3].kind, PhaseKind::kSwing);
+  EXPECT_NEAR(phases[3].start, 1.5 + p.dual_support_duration + p.unload_duration, 2 * kTick);
+
+  GaitScheduler shifting;
+  ASSERT_EQ(shifting.setParameters(p), ConfigError::kNone);
+  shifting.update(1.0, cmd(CommandType::kStepInPlace));
+  const GaitState& s = shifting.update(1.2, cmd(CommandType::kNone));
+  EXPECT_TRUE(s.stepping);
+  EXPECT_EQ(s.phase, PhaseKind::kWeightShift);
+  EXPECT_NEAR(s.phase_progress, 0.4, 1e-12);
+  EXPECT_NEAR(s.phase_duration, 0.5, 1e-12);
+  EXPECT_TRUE(s.feet[0].in_contact && s.feet[1].in_contact);
+  EXPECT_DOUBLE_EQ(s.feet[0].load_factor, 1.0);
+  EXPECT_NEAR(s.time_to_touchdown, 0.3 + p.dual_support_duration + p.unload_duration + p.swingDuration(), 1e-12);
+  EXPECT_FALSE(s.footstep_plan_due);
+  // The horizon schedule sees the delayed first swing: in contact until the first cycle's swing begins.
+  ContactSchedule<20> schedule;
+  ASSERT_TRUE(shifting.contactSchedule(0.03, 20, schedule));
+  for (int k = 0; k < 20; ++k) {
+    const double t = 1.2 + 0.03 * k;
+    const bool right_swing = t >= 1.5 + p.dual_support_duration + p.unload_duration &&
+                             t < 1.5 + p.dual_support_duration + p.unload_duration + p.swingDuration();
+    EXPECT_EQ(schedule.steps[static_cast<std::size_t>(k)][index(Foot::kRight)].in_contact, !right_swing) << k;
+  }
+  // A stand command during the shift ends stepping at once (there is no swing to finish).
+  const GaitState& stood = shifting.update(1.3, cmd(CommandType::kStand));
+  EXPECT_FALSE(stood.stepping);
+  EXPECT_EQ(stood.phase, PhaseKind::kStand);
 }
 
 TEST(GaitScheduler, ZeroDualSupportIsAllowed) {

@@ -34,7 +34,7 @@ struct LocomotionScenarioOptions {
   double step_start = 0.1;                    // s, when the step-in-place command is given
   double push_force = 0.0;                    // N
   double push_direction_deg = 90.0;           // transverse plane: 0 = +x (forward), 90 = +y (left)
-  double push_start = 2.14;                   // s; 2.14 s lies in a right swing (left foot in stance) with pat.cfg
+  double push_start = 2.462;                  // s; T2 with pat.cfg: the middle of a right swing (left foot in stance)
   double push_duration = 0.02;                // s (paper: 20 ms)
   PushStrategy strategy = PushStrategy::kProposed;
   // Branching (pat_push_sweep_branching.hpp): if set, called once, at the end of the per-tick work that follows

@@ -189,7 +189,9 @@ std::array<double, kNumPushInstants> pushInstantTimes(const gait::GaitParameters
   if (!(control_period > 0.0) || !std::isfinite(step_command_time) || !std::isfinite(earliest)) {
     throw std::invalid_argument("push instants need a positive control period and finite times");
   }
-  const double gait_start = firstTickAtOrAfter(step_command_time, control_period);
+  const double command_tick = firstTickAtOrAfter(step_command_time, control_period);
+  // The first cycle starts after the weight shift that follows the step command.
+  const double gait_start = command_tick + p.weight_shift_duration;
   // At least one whole cycle after the start: the first double stance follows standing, not a step.
   const double cycles = std::max(1.0, std::ceil((earliest - gait_start) / p.period - 1e-9));
   const double cycle = gait_start + cycles * p.period;
@@ -206,7 +208,7 @@ std::array<double, kNumPushInstants> pushInstantTimes(const gait::GaitParameters
   // in the wrong phase.
   gait::GaitScheduler scheduler;
   scheduler.setParameters(p);
-  scheduler.update(gait_start, gait::GaitCommand{gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+  scheduler.update(command_tick, gait::GaitCommand{gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
   const gait::Foot first = p.first_swing_foot;
   for (int i = 0; i < kNumPushInstants; ++i) {
     const gait::GaitState s = scheduler.predict(times[static_cast<std::size_t>(i)]);

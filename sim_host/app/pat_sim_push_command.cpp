@@ -16,7 +16,7 @@ Command addPushCommand(CLI::App& root) {
       ->required();
   addReal(*app, "--push-direction", s.push_direction_deg,
           "direction in deg in the transverse plane, 0 = forward (+x), 90 = left (+y) (default 90)", -360.0, 360.0);
-  addReal(*app, "--push-start", s.push_start, "s (default 2.14: in a right swing with pat.cfg)", 0.0, 3600.0);
+  addReal(*app, "--push-start", s.push_start, "s (default 2.462: T2, the middle of a right swing, with pat.cfg)", 0.0, 3600.0);
   addReal(*app, "--push-duration", s.push_duration, "s (default 0.02, the paper's 20 ms)", 0.001, 10.0);
   addChoice(*app, "--strategy", *strategy,
             "baseline (conservative region), proposed (extended region + collision RMPs, default), no-avoidance "

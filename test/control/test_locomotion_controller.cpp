@@ -91,6 +91,68 @@ TEST(LocomotionClosedLoop, StepsInPlaceTenSecondsOnEstimatedState) {
   EXPECT_GT(controller->status().swing_count, 10);
 }
 
+// The weight shift before the first step (pat.cfg: gait.weight_shift 1 s, offset 3 cm), checked on the true state:
+// at its end the feet have not slid (beyond a few mm of the unloaded one) and the CoM is nearly at rest (for scale: the stepping orbit's lift-off speed is
+// about 0.25 m/s); at the first lift-off the CoM is beside the first stance foot at the configured offset instead
+// of midway between the feet (0.13 m), and the first swing starts after the shift, dual support and unload.
+TEST(LocomotionClosedLoop, WeightShiftBringsTheCoMToRestBesideTheFirstStanceFoot) {
+  const rmpwbc::control::LocomotionConfig config = tunedConfig();
+  ASSERT_GT(config.gait.weight_shift_duration, 0.0);
+  auto sim = rmpwbc::sim::makePatSimulation(rmpwbc::sim::standingConfiguration({}));
+  auto controller = std::make_unique<PatController>();
+  ASSERT_EQ(controller->setConfig(config), nullptr);
+  const int stance = 1 - rmpwbc::gait::index(config.gait.first_swing_foot);
+  const int swing = 1 - stance;
+  rmpwbc::sim::Pat::Data truth{};
+  auto evaluateTruth = [&](const auto& s) {
+    rmpwbc::sim::Pat::updateKinematics(truth, s.q(), s.v());
+    rmpwbc::sim::Pat::computeFootKinematics(truth);
+    rmpwbc::sim::Pat::computeCenterOfMass(truth);
+  };
+  evaluateTruth(*sim);
+  const Eigen::Vector3d stance_start = truth.foot_position[stance];
+  const Eigen::Vector3d swing_start = truth.foot_position[swing];
+  bool commanded = false, lifted = false, shifting = false, shifted = false;
+  double command_time = 0.0, liftoff_time = 0.0, shift_end_speed = 0.0, shift_end_stance_slide = 0.0,
+         shift_end_swing_slide = 0.0;
+  sim->run(*controller, static_cast<std::int64_t>(3.0 / 0.002), [&](const auto& s, const auto&) {
+    if (!commanded && s.time() > 0.1) {
+      controller->command({rmpwbc::gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+      commanded = true;
+      command_time = s.time();
+    }
+    const bool now_shifting = controller->status().phase == rmpwbc::gait::PhaseKind::kWeightShift;
+    if (shifting && !now_shifting) {  // the first tick after the shift
+      evaluateTruth(s);
+      shifted = true;
+      shift_end_speed = truth.com_velocity.head<2>().norm();
+      shift_end_stance_slide = (truth.foot_position[stance] - stance_start).head<2>().norm();
+      shift_end_swing_slide = (truth.foot_position[swing] - swing_start).head<2>().norm();
+    }
+    shifting = now_shifting;
+    if (commanded && !controller->status().in_contact[swing]) {
+      lifted = true;
+      liftoff_time = s.time();
+      evaluateTruth(s);
+      return false;
+    }
+    return true;
+  });
+  ASSERT_TRUE(shifted) << "no weight-shift phase, or it did not end";
+  ASSERT_TRUE(lifted) << "no lift-off within 3 s";
+  EXPECT_LT(shift_end_stance_slide, 0.005) << "m, stance foot slid during the shift";
+  // The other foot carries little of the weight at the end of the shift and creeps a few millimetres (8.7 mm
+  // measured); a shift too fast for the friction cone slid it 3.5 cm (sim_host/README.md).
+  EXPECT_LT(shift_end_swing_slide, 0.015) << "m, other foot slid during the shift";
+  EXPECT_LT(shift_end_speed, 0.1) << "m/s, CoM speed at the end of the shift";
+  EXPECT_NEAR(liftoff_time - command_time,
+              config.gait.weight_shift_duration + config.gait.dual_support_duration + config.gait.unload_duration,
+              0.005);
+  const Eigen::Vector2d toward = (swing_start - stance_start).head<2>().normalized();
+  const double offset = (truth.com_position - truth.foot_position[stance]).head<2>().dot(toward);
+  EXPECT_NEAR(offset, config.weight_shift_com_offset, 0.015) << "m, CoM beside the stance foot at lift-off";
+}
+
 // The whole tick (estimator, gait, TVR, swing, MPC, WBC, WBIC QP, supervisor) allocates nothing in closed loop,
 // through stand, lift-offs, mid-swing re-plans, MPC solves and touchdowns.
 TEST(LocomotionClosedLoop, TickAllocatesNothing) {

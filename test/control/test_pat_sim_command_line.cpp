@@ -50,7 +50,7 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"push --push-force 100 --push-start 5 --duration 3",
                   "the push starts at 5 s, not before the run ends (--duration 3 s)"},
         UsageCase{"push --push-force 100 --push-start 2.99 --duration 3", "the push ends at 3.01 s, after the run ends"},
-        UsageCase{"push --push-force 100 --duration 1", "the push starts at 2.14 s, not before the run ends"},
+        UsageCase{"push --push-force 100 --duration 1", "the push starts at 2.462 s, not before the run ends"},
         UsageCase{"push --push-force 0", "--push-force 0 is no push"},
         UsageCase{"push", "--push-force is required"},
         UsageCase{"stand --push-force 20 --duration 2", "the push starts at 3 s, not before the run ends"},

@@ -20,6 +20,7 @@
 
 #include "firmware/control/locomotion_config_file.hpp"
 #include "firmware/gait/gait_scheduler.hpp"
+#include "sim_host/app/pat_locomotion_scenarios.hpp"
 #include "sim_host/app/pat_push_sweep.hpp"
 #include "sim_host/app/pat_push_sweep_outputs.hpp"
 
@@ -280,10 +281,12 @@ TEST(PushInstants, AreThePhaseMiddlesTheSchedulerProduces) {
   EXPECT_LT(t[0], 2.0 + p.period);
   EXPECT_NEAR(t[2] - t[0], p.period / 2, 1e-12);
   EXPECT_NEAR(t[3] - t[1], p.period / 2, 1e-12);
-  // The single push scenario's default (2.14 s) lies in the same right swing as T2.
+  // The single push scenario's default is T2 (the middle of the right swing) of the shipped gait.
   EXPECT_EQ(p.first_swing_foot, gait::Foot::kRight);
-  EXPECT_GE(2.14, t2.first);
-  EXPECT_LT(2.14, t2.second);
+  const double push_default = rmpwbc::sim::LocomotionScenarioOptions{}.push_start;
+  EXPECT_GE(push_default, t2.first);
+  EXPECT_LT(push_default, t2.second);
+  EXPECT_NEAR(push_default, t[1], 1e-3);
   EXPECT_EQ(describePushInstant(PushInstant::kT2, p), "right swing");
 }
 

@@ -67,8 +67,8 @@ case $scenario in
       "$sim" step --duration 10 --out "$work/inproc" > "$work/inproc.out" 2>&1; inproc_rc=$?
       inproc_csv=$work/inproc/step.csv
     else
-      args=(--duration 5.2 --push-force 125 --push-direction 90 --push-start 2.14)
-      "$sim" push --strategy "$strategy" --duration 5.2 --push-force 125 --push-direction 90 --push-start 2.14 \
+      args=(--duration 5.5 --push-force 40 --push-direction 90 --push-start 2.462)
+      "$sim" push --strategy "$strategy" --duration 5.5 --push-force 40 --push-direction 90 --push-start 2.462 \
              --out "$work/inproc" > "$work/inproc.out" 2>&1; inproc_rc=$?
       inproc_csv=$work/inproc/push.csv
     fi

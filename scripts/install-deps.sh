@@ -6,6 +6,11 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libode-dev libtinyxml2-dev nlohmann-json3-dev
           libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache libcli11-dev)
+# The replay page and the log checks (tools/replay: node and npm; Chromium for the headless page test). A node
+# that did not come from Debian (e.g. NodeSource's, which carries its own npm) is kept.
+packages+=(chromium)
+command -v node >/dev/null || packages+=(nodejs)
+command -v npm >/dev/null || packages+=(npm)
 for group in "$@"; do
   case "$group" in
     kernel) packages+=(qemu-system-x86 can-utils cpio bc) ;;

@@ -1,11 +1,12 @@
 # pat-firmware, the program that runs Pat on its computer, and pat-ctl, the operator's client. This is the one
 # part of firmware/ that may use hal/ (sockets, threads, files, clocks); the controller it runs is the same code
 # the simulator drives.
-add_library(rmpwbc_app STATIC robot_config.cpp operator_channel.cpp nonrealtime_service.cpp pat_robot.cpp)
+add_library(rmpwbc_app STATIC robot_config.cpp operator_channel.cpp nonrealtime_service.cpp pat_robot.cpp
+            firmware_run_log.cpp)
 add_library(rmpwbc::app ALIAS rmpwbc_app)
 target_link_libraries(rmpwbc_app PUBLIC rmpwbc_options rmpwbc::locomotion rmpwbc::locomotion_config
                       rmpwbc::model_pat rmpwbc::hal_motor rmpwbc::hal_socketcan rmpwbc::hal_unixcan rmpwbc::hal_imu
-                      rmpwbc::hal_mocap rmpwbc::hal_rt rmpwbc::hal_alloc Threads::Threads)
+                      rmpwbc::hal_mocap rmpwbc::hal_rt rmpwbc::hal_alloc rmpwbc::log Threads::Threads)
 
 add_executable(pat-firmware pat_firmware_main.cpp)
 target_link_libraries(pat-firmware PRIVATE rmpwbc::app)

@@ -51,7 +51,11 @@ std::string NonRealtimeService::open() {
     fd_ = -1;
     return "operator socket " + path + ": bind(): " + e + " (does the folder exist and is it writable?)";
   }
-  if (config_.log_path != "none") {
+  const std::string& lp = config_.log_path;
+  if (lp.size() > 5 && lp.compare(lp.size() - 5, 5, ".mcap") == 0) {
+    mcap_ = std::make_unique<FirmwareRunLog>();
+    if (const std::string e = mcap_->open(lp); !e.empty()) return "log " + e;
+  } else if (config_.log_path != "none") {
     log_ = std::fopen(config_.log_path.c_str(), "w");
     if (log_ == nullptr) return "log " + config_.log_path + ": " + std::strerror(errno);
     writeLogHeader();
@@ -70,6 +74,10 @@ void NonRealtimeService::stop() {
   if (log_ != nullptr) {
     std::fclose(log_);
     log_ = nullptr;
+  }
+  if (mcap_ != nullptr) {
+    if (const std::string e = mcap_->close(); !e.empty()) std::fprintf(stderr, "pat-firmware: log %s\n", e.c_str());
+    mcap_.reset();
   }
   if (fd_ >= 0) {
     ::close(fd_);
@@ -165,8 +173,9 @@ void NonRealtimeService::drainRecords() {
     printed_transitions_ = r.transitions;
     latest_ = r;
     have_latest_ = true;
-    if (log_ != nullptr && r.tick % static_cast<std::uint64_t>(config_.log_every_ticks) == 0) {
-      writeLogLine(r);
+    if ((log_ != nullptr || mcap_ != nullptr) && r.tick % static_cast<std::uint64_t>(config_.log_every_ticks) == 0) {
+      if (log_ != nullptr) writeLogLine(r);
+      if (mcap_ != nullptr) mcap_->record(r);
       ++counters_.log_lines;
     }
   }

@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "firmware/app/firmware_run_log.hpp"
 #include "firmware/app/operator_channel.hpp"
 #include "firmware/app/robot_config.hpp"
 #include "firmware/app/tick_log_record.hpp"
@@ -60,7 +61,8 @@ class NonRealtimeService {
   RecordRing& records_;
   CommandRing& commands_;
   int fd_ = -1;
-  std::FILE* log_ = nullptr;
+  std::FILE* log_ = nullptr;          // log.path: the interim CSV
+  std::unique_ptr<FirmwareRunLog> mcap_;  // log.path ending in .mcap: MCAP instead (firmware_run_log.hpp)
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::function<std::string()> extra_status_;

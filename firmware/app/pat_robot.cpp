@@ -491,6 +491,19 @@ void PatRobot::publishRecord() {
     r.min_collision_distance = st.min_collision_distance;
     r.mpc_sequence = st.mpc_sequence;
     r.mpc_late_results = st.mpc_late_results;
+    const Eigen::Matrix3d& R = controller_->stateEstimate().base_rotation;
+    for (int i = 0; i < 9; ++i) r.estimated_base_rotation[static_cast<std::size_t>(i)] = R(i / 3, i % 3);
+    for (std::size_t f = 0; f < 2; ++f) {
+      r.in_contact[f] = st.in_contact[f];
+      copyVector<3>(r.mpc_force[f], st.mpc_force[f]);
+      copyVector<3>(r.wbc_force[f], st.wbc_force[f]);
+      copyVector<3>(r.footstep_target[f], st.swing_target[f]);
+    }
+    r.footstep_planned = st.footstep_planned;
+    r.footstep_clamped = st.footstep_clamped;
+    r.mpc_status = static_cast<std::uint8_t>(st.mpc);
+    r.active_collision_rmps = st.active_collision_rmps;
+    r.qp_iterations = st.qp_iterations;
   }
   const auto& d = bus_->diagnostics();
   r.frames_sent = d.frames_sent;

@@ -52,6 +52,13 @@ struct TickLogRecord {
   double min_collision_distance = 0.0;
   std::uint64_t mpc_sequence = 0;
   std::uint64_t mpc_late_results = 0;
+  std::array<double, 9> estimated_base_rotation{};  // body to world, row-major
+  std::array<bool, 2> in_contact{};
+  std::array<std::array<double, 3>, 2> mpc_force{}, wbc_force{}, footstep_target{};  // N, N, m (world)
+  bool footstep_planned = false, footstep_clamped = false;
+  std::uint8_t mpc_status = 0;
+  std::int32_t active_collision_rmps = 0;
+  std::int32_t qp_iterations = 0;
 
   // Bus and sensor diagnostics (cumulative).
   std::uint64_t frames_sent = 0;

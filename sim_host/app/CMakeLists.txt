@@ -3,20 +3,23 @@
 # lead-ins in worker processes, resumable and in shards) and its outputs.
 add_library(rmpwbc_pat_scenarios STATIC pat_scenarios.cpp pat_locomotion_scenarios.cpp pat_push_sweep.cpp
             pat_push_sweep_branching.cpp pat_push_sweep_command.cpp pat_push_sweep_figures.cpp
-            pat_push_sweep_outputs.cpp progress_line.cpp pat_fault_injection.cpp)
+            pat_push_sweep_outputs.cpp progress_line.cpp pat_fault_injection.cpp pat_run_log.cpp)
 add_library(rmpwbc::pat_scenarios ALIAS rmpwbc_pat_scenarios)
 target_link_libraries(rmpwbc_pat_scenarios PUBLIC rmpwbc::sim rmpwbc::sim_stand rmpwbc::sim_plot rmpwbc::model_pat
-                      rmpwbc::locomotion_config Threads::Threads)
+                      rmpwbc::locomotion_config rmpwbc::log Threads::Threads)
 # pat-sim finds Pat's tuned configuration wherever it is started from.
 target_compile_definitions(rmpwbc_pat_scenarios PRIVATE
-                           RMPWBC_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/sim_host/config/pat.cfg")
+                           RMPWBC_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/sim_host/config/pat.cfg"
+                           RMPWBC_PAT_URDF="${PROJECT_SOURCE_DIR}/codegen/robots/pat.urdf")
 
 # pat-sim: one CLI11 subcommand per scenario, each in its own pat_sim_<name>_command.cpp (pat_sim_commands.hpp).
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(pat-sim pat_sim_main.cpp pat_sim_cli.cpp pat_sim_locomotion_command.cpp pat_sim_step_command.cpp
                pat_sim_push_command.cpp pat_sim_stand_command.cpp pat_sim_sweep_command.cpp pat_sim_faults_command.cpp
-               pat_sim_hil_command.cpp)
+               pat_sim_hil_command.cpp pat_sim_view_command.cpp replay_server.cpp)
 target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios rmpwbc::hil CLI11::CLI11)
+# pat-sim view serves the replay page this build bundles (tools/replay/CMakeLists.txt).
+target_compile_definitions(pat-sim PRIVATE RMPWBC_REPLAY_PAGE="${PROJECT_BINARY_DIR}/replay")
 
 # Mini Cheetah's high-speed self-collision experiment (welded upside down; none / APF / CBF / RMP) and mc-sim.
 add_library(rmpwbc_mc_scenarios STATIC mc_collision_scenario.cpp mc_collision_sweep.cpp mc_collision_outputs.cpp

@@ -17,27 +17,72 @@
 namespace rmpwbc::sim {
 namespace {
 
-std::vector<std::string> columns() {
-  std::vector<std::string> c = {"t"};
-  for (const char* n : {"px", "py", "pz", "qx", "qy", "qz", "qw"}) c.push_back(std::string("q_") + n);
-  for (const char* j : {"l_abad", "l_hip", "l_knee", "r_abad", "r_hip", "r_knee"}) c.push_back(std::string("q_") + j);
+constexpr const char* kJoints[] = {"l_abad", "l_hip", "l_knee", "r_abad", "r_hip", "r_knee"};
+
+std::vector<ColumnSpec> makeColumns() {
+  std::vector<ColumnSpec> c = {{"t", "s", "simulated time"}};
+  auto add = [&](const std::string& name, const char* unit, const std::string& meaning) {
+    c.push_back({name, unit, meaning});
+  };
+  for (const char* n : {"px", "py", "pz"}) add(std::string("q_") + n, "m", "true base position (world)");
+  for (const char* n : {"qx", "qy", "qz", "qw"}) add(std::string("q_") + n, "1", "true base orientation quaternion");
+  for (const char* j : kJoints) add(std::string("q_") + j, "rad", "true joint angle");
   for (const char* f : {"l", "r"}) {
-    for (const char* a : {"x", "y", "z"}) c.push_back(std::string("foot_") + f + "_" + a);
+    for (const char* a : {"x", "y", "z"}) add(std::string("foot_") + f + "_" + a, "m", "true foot centre (world)");
   }
-  for (const char* f : {"l", "r"}) c.push_back(std::string("contact_") + f);
+  for (const char* f : {"l", "r"}) add(std::string("contact_") + f, "bool", "the gait's contact state of the foot");
   for (const char* f : {"l", "r"}) {
-    for (const char* a : {"x", "y"}) c.push_back(std::string("target_") + f + "_" + a);
+    for (const char* a : {"x", "y"}) add(std::string("target_") + f + "_" + a, "m", "planned footstep (world)");
   }
-  for (const char* j : {"l_abad", "l_hip", "l_knee", "r_abad", "r_hip", "r_knee"}) c.push_back(std::string("tau_") + j);
-  c.push_back("est_pz");
-  c.push_back("yaw");
-  c.push_back("min_capsule_distance");
-  c.push_back("in_collision");
-  c.push_back("safety_state");
+  for (const char* j : kJoints) add(std::string("tau_") + j, "N m", "torque the simulator applied (last physics step)");
+  add("est_pz", "m", "estimated base height");
+  add("yaw", "rad", "true base yaw");
+  add("min_capsule_distance", "m", "smallest distance of the capsule pairs given to the collision RMPs");
+  add("in_collision", "bool", "two leg capsules overlap (simulator)");
+  add("safety_state", "enum", "safety supervisor state (0 running)");
+  // Added for debugging a run (issue 17); appended so that the columns above keep their places.
+  for (const char* n : {"vx", "vy", "vz"}) add(std::string("v_") + n, "m/s", "true base linear velocity (base frame)");
+  for (const char* n : {"wx", "wy", "wz"}) add(std::string("v_") + n, "rad/s", "true base angular velocity (base frame)");
+  for (const char* j : kJoints) add(std::string("v_") + j, "rad/s", "true joint velocity");
+  for (const char* j : kJoints) add(std::string("qd_meas_") + j, "rad/s", "joint velocity the controller read");
+  for (const char* j : kJoints) add(std::string("q_des_") + j, "rad", "commanded joint angle");
+  for (const char* j : kJoints) add(std::string("qd_des_") + j, "rad/s", "commanded joint velocity");
+  for (const char* j : kJoints) add(std::string("kp_") + j, "N m/rad", "commanded stiffness");
+  for (const char* j : kJoints) add(std::string("kd_") + j, "N m s/rad", "commanded damping");
+  for (const char* j : kJoints) add(std::string("tau_ff_") + j, "N m", "commanded feed-forward torque");
+  for (const char* a : {"x", "y"}) add(std::string("est_p") + a, "m", "estimated base position (world)");
+  for (const char* a : {"x", "y", "z"}) add(std::string("est_v") + a, "m/s", "estimated base velocity (world)");
+  for (const char* k : {"mpc", "wbc"}) {
+    for (const char* f : {"l", "r"}) {
+      for (const char* a : {"x", "y", "z"}) {
+        add(std::string(k) + "_f_" + f + "_" + a, "N",
+            std::string(k == std::string("mpc") ? "MPC" : "WBC") + " ground reaction force (world)");
+      }
+    }
+  }
+  for (const char* f : {"l", "r"}) {
+    for (const char* a : {"x", "y", "z"}) add(std::string("grf_") + f + "_" + a, "N", "true ground reaction force");
+  }
+  for (const char* f : {"l", "r"}) add(std::string("touchdown_") + f, "bool", "the foot touched down this tick");
+  add("gait_phase", "enum", "0 stand, 1 dual support, 2 unload, 3 swing, 4 load");
+  for (const char* a : {"x", "y"}) add(std::string("push_f") + a, "N", "push on the base this tick");
+  add("active_collision_rmps", "count", "collision RMPs active this tick");
+  add("control_us", "us", "wall time of the controller update");
   return c;
 }
 
+std::vector<std::string> columns() {
+  std::vector<std::string> names;
+  for (const ColumnSpec& c : locomotionColumns()) names.push_back(c.name);
+  return names;
+}
+
 }  // namespace
+
+const std::vector<ColumnSpec>& locomotionColumns() {
+  static const std::vector<ColumnSpec> columns = makeColumns();
+  return columns;
+}
 
 const char* toString(PushStrategy strategy) {
   switch (strategy) {
@@ -69,15 +114,19 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   }
 
   LocomotionScenarioResult r;
+  r.region = config.tvr.region;
   const double dt = sim->settings().control_period;
   const auto ticks = static_cast<std::int64_t>(std::llround(o.duration / dt));
   r.table = RunRecorder(columns(), static_cast<std::size_t>(ticks));
   std::vector<double> row(r.table.columnCount());
+  if (o.record_frames) r.frames.reserve(static_cast<std::size_t>(ticks));
+  const bool pushed = o.scenario == "push" && o.push_force != 0.0 && o.push_duration > 0.0;
+  const double push_angle = o.push_direction_deg * std::numbers::pi / 180.0;
   std::array<bool, 2> was_contact{true, true};
   bool commanded = false;
   Pat::Data truth{};
   const auto t0 = std::chrono::steady_clock::now();
-  sim->run(*controller, ticks, [&](const PatSimulation& s, const control::TickRecord&) {
+  sim->run(*controller, ticks, [&](const PatSimulation& s, const control::TickRecord& record) {
     if (o.true_state) controller->overrideState(s.q(), s.v());
     if (!commanded && s.time() >= o.step_start) {
       controller->command({gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
@@ -92,7 +141,9 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       r.max_yaw = std::max(r.max_yaw, std::abs(yaw));
       ++r.tracking_ticks;
     }
+    std::array<bool, 2> touchdown{false, false};
     for (int f = 0; f < 2; ++f) {
+      touchdown[f] = !was_contact[f] && st.in_contact[f];
       // Touchdowns are the gait's while it steps: after a safety stop the damped legs fold wherever they fall,
       // which is neither a planned footstep nor a crossing step.
       if (!was_contact[f] && st.in_contact[f] && st.safety == safety::SafetyState::kRunning) {
@@ -133,7 +184,114 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
     row[k++] = st.min_collision_distance;
     row[k++] = s.selfCollisions().inCollision() ? 1.0 : 0.0;
     row[k++] = static_cast<double>(static_cast<int>(st.safety));
+    const auto& est = controller->stateEstimate();
+    const auto& cmd = s.lastCommands();
+    const auto& sensors = s.lastSensors();
+    // The push acts on the physics steps of the interval that ended now: (time - dt, time].
+    const double t_prev = s.time() - dt;
+    const bool push_now = pushed && t_prev + 1e-9 >= o.push_start && t_prev < o.push_start + o.push_duration - 1e-9;
+    const Eigen::Vector3d push = push_now ? Eigen::Vector3d(o.push_force * std::cos(push_angle),
+                                                            o.push_force * std::sin(push_angle), 0.0)
+                                          : Eigen::Vector3d::Zero();
+    for (int i = 0; i < 12; ++i) row[k++] = s.v()[i];
+    for (int j = 0; j < 6; ++j) row[k++] = sensors.joint_velocity[j];
+    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].q_des;
+    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].qd_des;
+    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].kp;
+    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].kd;
+    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].tau_ff;
+    row[k++] = est.base_position.x();
+    row[k++] = est.base_position.y();
+    for (int a = 0; a < 3; ++a) row[k++] = est.base_velocity[a];
+    for (int f = 0; f < 2; ++f) {
+      for (int a = 0; a < 3; ++a) row[k++] = st.mpc_force[f][a];
+    }
+    for (int f = 0; f < 2; ++f) {
+      for (int a = 0; a < 3; ++a) row[k++] = st.wbc_force[f][a];
+    }
+    for (int f = 0; f < 2; ++f) {
+      const Eigen::Vector3d grf = s.footForce(f);
+      for (int a = 0; a < 3; ++a) row[k++] = grf[a];
+    }
+    for (int f = 0; f < 2; ++f) row[k++] = touchdown[f] ? 1.0 : 0.0;
+    row[k++] = static_cast<double>(static_cast<int>(st.phase));
+    row[k++] = push.x();
+    row[k++] = push.y();
+    row[k++] = st.active_collision_rmps;
+    row[k++] = 1e-3 * static_cast<double>(record.update_ns);
     r.table.addRow(row.data());
+    if (o.record_frames) {
+      PatRunFrame fr;
+      fr.tick = static_cast<std::uint64_t>(s.tick());
+      fr.time_ns = std::llround(s.time() * 1e9);
+      for (int i = 0; i < 13; ++i) fr.q[i] = s.q()[i];
+      for (int i = 0; i < 12; ++i) fr.v[i] = s.v()[i];
+      for (int b = 0; b < kRunBodies; ++b) {
+        const Eigen::Quaterniond qb(truth.body_rotation[b]);
+        fr.body_position[b] = {truth.body_position[b].x(), truth.body_position[b].y(), truth.body_position[b].z()};
+        fr.body_rotation[b] = {qb.x(), qb.y(), qb.z(), qb.w()};
+      }
+      for (int f = 0; f < 2; ++f) {
+        const Eigen::Vector3d grf = s.footForce(f);
+        fr.foot_position[f] = {truth.foot_position[f].x(), truth.foot_position[f].y(), truth.foot_position[f].z()};
+        fr.foot_force[f] = {grf.x(), grf.y(), grf.z()};
+        fr.mpc_force[f] = {st.mpc_force[f].x(), st.mpc_force[f].y(), st.mpc_force[f].z()};
+        fr.wbc_force[f] = {st.wbc_force[f].x(), st.wbc_force[f].y(), st.wbc_force[f].z()};
+        fr.footstep_target[f] = {st.swing_target[f].x(), st.swing_target[f].y(), st.swing_target[f].z()};
+        fr.in_contact[f] = st.in_contact[f];
+        fr.touchdown[f] = touchdown[f];
+      }
+      for (int c = 0; c < kRunCapsules; ++c) {
+        const auto& cd = Pat::kDescription.capsules[c];
+        const Eigen::Matrix3d& R = truth.body_rotation[cd.body];
+        const Eigen::Vector3d& p = truth.body_position[cd.body];
+        const Eigen::Vector3d p0 = p + R * Eigen::Vector3d(cd.p0[0], cd.p0[1], cd.p0[2]);
+        const Eigen::Vector3d p1 = p + R * Eigen::Vector3d(cd.p1[0], cd.p1[1], cd.p1[2]);
+        fr.capsules[c] = {{p0.x(), p0.y(), p0.z()}, {p1.x(), p1.y(), p1.z()}, cd.radius};
+      }
+      fr.in_collision = s.selfCollisions().inCollision();
+      fr.push_force = {push.x(), push.y(), push.z()};
+      for (int j = 0; j < 6; ++j) {
+        fr.joint_position[j] = sensors.joint_position[j];
+        fr.joint_velocity[j] = sensors.joint_velocity[j];
+        fr.joint_torque[j] = sensors.joint_torque[j];
+        fr.q_des[j] = cmd.joints[j].q_des;
+        fr.qd_des[j] = cmd.joints[j].qd_des;
+        fr.kp[j] = cmd.joints[j].kp;
+        fr.kd[j] = cmd.joints[j].kd;
+        fr.tau_ff[j] = cmd.joints[j].tau_ff;
+        fr.tau_applied[j] = s.appliedTorques()[j];
+      }
+      const Eigen::Quaterniond& iq = sensors.imu.orientation;
+      fr.imu_orientation = {iq.x(), iq.y(), iq.z(), iq.w()};
+      fr.imu_angular_velocity = {sensors.imu.angular_velocity.x(), sensors.imu.angular_velocity.y(),
+                                 sensors.imu.angular_velocity.z()};
+      fr.imu_acceleration = {sensors.imu.linear_acceleration.x(), sensors.imu.linear_acceleration.y(),
+                             sensors.imu.linear_acceleration.z()};
+      fr.imu_valid = sensors.imu.valid;
+      fr.mocap_position = {sensors.mocap.position.x(), sensors.mocap.position.y(), sensors.mocap.position.z()};
+      fr.mocap_velocity = {sensors.mocap.velocity.x(), sensors.mocap.velocity.y(), sensors.mocap.velocity.z()};
+      fr.mocap_valid = sensors.mocap.valid;
+      fr.estimate_position = {est.base_position.x(), est.base_position.y(), est.base_position.z()};
+      fr.estimate_velocity = {est.base_velocity.x(), est.base_velocity.y(), est.base_velocity.z()};
+      fr.heading = config.tvr_heading_from_yaw ? est.yaw : 0.0;
+      fr.phase = gait::toString(st.phase);
+      fr.mpc_status = mpc::toString(st.mpc);
+      fr.footstep_planned = st.footstep_planned;
+      fr.footstep_clamped = st.footstep_clamped;
+      fr.min_capsule_distance = st.min_collision_distance;
+      fr.active_collision_rmps = st.active_collision_rmps;
+      fr.qp_iterations = st.qp_iterations;
+      fr.safety_state = safety::toString(st.safety);
+      fr.safety_reason = safety::toString(st.fault);
+      fr.mpc_sequence = st.mpc_sequence;
+      fr.mpc_late_results = st.mpc_late_results;
+      fr.read_ns = record.read_ns;
+      fr.control_ns = record.update_ns;
+      fr.write_ns = record.write_ns;
+      fr.total_ns = record.total_ns;
+      r.frames.push_back(fr);
+    }
     // A stopped or fallen robot teaches nothing more after half a second.
     const bool over = s.fall().fallen() || r.safety_stop;
     const double since = s.fall().fallen() ? s.fall().fallTime() : r.safety_time;
@@ -162,6 +320,15 @@ void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const Locomotion
   std::filesystem::create_directories(folder);
   const std::string base = (std::filesystem::path(folder) / o.scenario).string();
   r.table.writeCsv(base + ".csv");
+  {
+    std::FILE* units = std::fopen((base + "_columns.csv").c_str(), "w");
+    if (units == nullptr) throw std::runtime_error("cannot write " + base + "_columns.csv");
+    std::fprintf(units, "column,unit,meaning\n");
+    for (const ColumnSpec& c : locomotionColumns()) {
+      std::fprintf(units, "%s,%s,\"%s\"\n", c.name.c_str(), c.unit.c_str(), c.meaning.c_str());
+    }
+    if (std::fclose(units) != 0) throw std::runtime_error("cannot write " + base + "_columns.csv");
+  }
 
   JsonSummary j;
   j.set("scenario", o.scenario);

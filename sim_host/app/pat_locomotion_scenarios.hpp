@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "firmware/control/locomotion_config.hpp"
+#include "sim_host/app/pat_run_frame.hpp"
 #include "sim_host/app/pat_stepping_setup.hpp"
 #include "sim_host/simulation/run_recorder.hpp"
 
@@ -42,6 +43,9 @@ struct LocomotionScenarioOptions {
   // simulation, so that the caller can save the run there (fork) and add a push. Returning false ends the run.
   std::int64_t branch_tick = -1;
   std::function<bool(PatSimulation&)> on_branch;
+  // Keep every tick as a PatRunFrame (result.frames) for the MCAP log and the figures (pat_run_log.hpp,
+  // pat_run_figures.hpp); off for sweeps.
+  bool record_frames = false;
 };
 
 struct Touchdown {
@@ -72,14 +76,23 @@ struct LocomotionScenarioResult {
   double simulated_time = 0.0;
   double wall_time = 0.0;
   double real_time_factor = 0.0;
-  RunRecorder table;                  // one row per control tick
+  RunRecorder table;                  // one row per control tick (columns and units: locomotionColumns())
+  std::vector<PatRunFrame> frames;    // one per control tick, if options.record_frames
+  planning::SteppingRegionParameters region{};  // the stepping region the controller used
   [[nodiscard]] bool success() const { return !fallen && !safety_stop && self_collisions == 0; }
 };
+
+// The per-tick table's columns: name, unit, meaning (written beside the CSV as <scenario>_columns.csv).
+struct ColumnSpec {
+  std::string name, unit, meaning;
+};
+const std::vector<ColumnSpec>& locomotionColumns();
 
 // Throws std::runtime_error (or config::ConfigError) on a bad configuration.
 LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& options);
 
-// Writes <folder>/<scenario>.csv, .json, .svg (time series) and <scenario>_feet.svg (top view of the foot paths).
+// Writes <folder>/<scenario>.csv, <scenario>_columns.csv (units), .json, .svg (time series) and <scenario>_feet.svg
+// (top view of the foot paths).
 void writeLocomotionOutputs(const LocomotionScenarioOptions& options, const LocomotionScenarioResult& result,
                             const std::string& folder);
 

@@ -15,13 +15,15 @@ Command addSweepCommand(CLI::App& root);
 Command addFaultsCommand(CLI::App& root);
 Command addHilCommand(CLI::App& root);
 Command addSweepMergeCommand(CLI::App& root);
+Command addViewCommand(CLI::App& root);
 
 // Shared by step and push (pat_sim_locomotion_command.cpp).
 struct LocomotionCommandOptions {
   LocomotionScenarioOptions scenario;
   std::string out;
+  std::string log;  // MCAP run log (pat_run_log.hpp)
 };
-// --duration, --seed, --config, --true-state, --out.
+// --duration, --seed, --config, --true-state, --out, --log.
 void addLocomotionOptions(CLI::App& app, LocomotionCommandOptions& options);
 // Checks --out, runs the scenario, prints its summary; 0 recovered, 1 fell/stopped/collided.
 int runLocomotionCommand(const LocomotionCommandOptions& options);

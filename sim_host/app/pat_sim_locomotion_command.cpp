@@ -1,6 +1,9 @@
 // What pat-sim step and push share: their common options and the run with its printed summary.
 #include <cmath>
 #include <cstdio>
+#include <memory>
+
+#include "sim_host/app/pat_run_log.hpp"
 
 #include "sim_host/app/pat_sim_commands.hpp"
 
@@ -16,13 +19,33 @@ void addLocomotionOptions(CLI::App& app, LocomotionCommandOptions& o) {
                "feed the controller the simulator's true state instead of the estimate");
   app.add_option("--out", o.out, "write <scenario>.csv, .json, .svg and <scenario>_feet.svg into this folder")
       ->type_name("FOLDER");
+  app.add_option("--log", o.log,
+                 "write the run as an MCAP log for Foxglove and the replay page (pat-sim view): transforms, joint "
+                 "states, sensors, estimate vs truth, controller status, 3D scene")
+      ->type_name("FILE.mcap");
 }
 
 int runLocomotionCommand(const LocomotionCommandOptions& options) {
   const LocomotionScenarioOptions& lo = options.scenario;
   if (!options.out.empty()) prepareOutputFolder(options.out);
-  const LocomotionScenarioResult r = runLocomotionScenario(lo);
+  // The log is opened before the run, so a bad --log fails before the simulation, not after it.
+  std::unique_ptr<PatRunLog> log;
+  if (!options.log.empty()) {
+    try {
+      log = std::make_unique<PatRunLog>(options.log, PatRunLogSettings{});
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("--log: ") + e.what());
+    }
+  }
+  LocomotionScenarioOptions run_options = lo;
+  run_options.record_frames = log != nullptr || !options.out.empty();
+  const LocomotionScenarioResult r = runLocomotionScenario(run_options);
   if (!options.out.empty()) writeLocomotionOutputs(lo, r, options.out);
+  if (log) {
+    log->setRegion(r.region);
+    for (const PatRunFrame& f : r.frames) log->record(f);
+    log->close();
+  }
   const bool push = lo.scenario == "push";
   std::printf("%s%s%s: %s after %.3f s simulated (%.2f s wall, real-time factor %.1f), %s state\n",
               lo.scenario.c_str(), push ? " " : "", push ? toString(lo.strategy) : "",
@@ -44,8 +67,12 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
   std::printf("  leg self-collisions %llu (deepest %.4f m, min clearance %.4f m)\n",
               static_cast<unsigned long long>(r.self_collisions), r.max_penetration, r.min_capsule_clearance);
   if (!options.out.empty()) {
-    std::printf("  wrote %s/%s.{csv,json,svg} and %s_feet.svg\n", options.out.c_str(), lo.scenario.c_str(),
-                lo.scenario.c_str());
+    std::printf("  wrote %s/%s.{csv,json,svg}, %s_columns.csv and %s_feet.svg\n", options.out.c_str(),
+                lo.scenario.c_str(), lo.scenario.c_str(), lo.scenario.c_str());
+  }
+  if (log) {
+    std::printf("  wrote %s (%llu messages; open it in Foxglove or with pat-sim view)\n", options.log.c_str(),
+                static_cast<unsigned long long>(log->messageCount()));
   }
   return r.success() ? 0 : 1;
 }

@@ -7,5 +7,5 @@ int main(int argc, char** argv) {
   return runCommandLine("pat-sim", "Pat's simulation scenarios (ODE world, emulated MIT-mode motors, the firmware's "
                                    "controller)",
                         {addStepCommand, addPushCommand, addStandCommand, addHilCommand, addSweepCommand, addSweepMergeCommand,
-                         addFaultsCommand}, argc, argv);
+                         addFaultsCommand, addViewCommand}, argc, argv);
 }

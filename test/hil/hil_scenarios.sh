@@ -3,7 +3,7 @@
 # (CAN frames on a UNIX SOCK_SEQPACKET socket, MIP IMU bytes on a pseudo-terminal, mocap UDP), in lockstep.
 #   hil_scenarios.sh <build-dir> <source-dir> <scenario>
 # scenarios: stepping | push-baseline | push-proposed | push-no-avoidance | missing-motor | sigterm |
-#            stale-motor | stale-imu | stale-mocap | config-errors
+#            stale-motor | stale-imu | stale-mocap | config-errors | mcap-log
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
 build=$1 src=$2 scenario=$3
@@ -117,6 +117,19 @@ case $scenario in
     fi
     "$ctl" --socket "$work/operator.sock" status > /dev/null 2>&1 && fail "pat-ctl reached a firmware that exited"
     check "pat-ctl reports an unreachable firmware (exit non-zero)"
+    ;;
+  mcap-log)
+    # log.path ending in .mcap: pat-firmware's non-real-time thread writes MCAP; @mcap/core must read it back.
+    make_configs 500 "$src/sim_host/config/pat.cfg"
+    sed -i -e "s#^path = .*pat-firmware.csv#path = $work/fw.mcap#" "$work/robot.cfg"
+    grep -q "^path = $work/fw.mcap" "$work/robot.cfg" || fail "could not set log.path in the robot configuration"
+    start --duration 2; finish
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc"
+    command -v node > /dev/null || fail "node not found: scripts/install-deps.sh installs it"
+    node "$src/tools/replay/check_mcap.mjs" "$work/fw.mcap" --same-counts --min-count 1000 \
+      --expect "/tf=foxglove.FrameTransforms:*,/joint_states=rmpwbc.JointStates:*,/sensors=rmpwbc.SensorFrame:*,/base_state=rmpwbc.BaseState:*,/controller/status=rmpwbc.ControllerStatus:*,/timing=rmpwbc.Timing:*,/lifecycle=rmpwbc.Lifecycle:*" ||
+      fail "the firmware's MCAP log did not read back"
+    check "pat-firmware's MCAP log read back by @mcap/core: 7 channels, one message each per tick, at least 2 s of STEP"
     ;;
   missing-motor)
     make_configs 500 "$src/sim_host/config/pat.cfg"

@@ -1,0 +1,39 @@
+// pat-firmware's log as MCAP (log.path ending in .mcap), written by the non-real-time thread from the control
+// thread's TickLogRecords (the tick only fills the fixed-size record; all encoding happens here). The channels
+// read like pat-sim's (sim_host/app/pat_run_log.hpp) where the robot has the data:
+//   /tf                [foxglove.FrameTransforms] world -> body -> links from the ESTIMATE (estimated base pose,
+//                                                 measured joint angles; the IMU's attitude before STEP)
+//   /joint_states      [rmpwbc.JointStates]       measured q, qd, tau and the sent q_des, qd_des, kp, kd, tau_ff
+//   /sensors           [rmpwbc.SensorFrame]       IMU and motion capture
+//   /base_state        [rmpwbc.BaseState]         estimate vs motion capture
+//   /controller/status [rmpwbc.ControllerStatus]  phase, contacts, touchdowns, MPC/WBC forces, footstep targets,
+//                                                 capsule distance, RMPs, safety (zero outside STEP)
+//   /timing            [rmpwbc.Timing]            wake latency, read, control, write, total (us), overrun
+//   /lifecycle         [rmpwbc.Lifecycle]         state, reason, fault latched, bus and sensor counters
+// One message per channel per logged record (log.every_ticks). Times: the robot clock (ns).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "firmware/app/tick_log_record.hpp"
+#include "firmware/log/mcap_writer.hpp"
+
+namespace rmpwbc::app {
+
+class FirmwareRunLog {
+ public:
+  // Returns an error sentence, or empty.
+  std::string open(const std::string& path);
+  void record(const TickLogRecord& r);
+  std::string close();
+  [[nodiscard]] bool isOpen() const { return writer_.isOpen(); }
+
+ private:
+  log::McapWriter writer_;
+  std::uint16_t tf_ = 0, joints_ = 0, sensors_ = 0, base_ = 0, status_ = 0, timing_ = 0, lifecycle_ = 0;
+  std::array<bool, 2> was_in_contact_{true, true};
+};
+
+}  // namespace rmpwbc::app

@@ -1,0 +1,195 @@
+// Reads an MCAP file with the independent reader @mcap/core and checks it:
+//   - the stream reader (every record, CRCs on) and the indexed reader (summary, summary CRC) both accept it;
+//   - the data section's CRC-32 (Data End) equals the CRC-32 of the bytes before it (@foxglove/crc);
+//   - the Statistics record's counts equal the messages actually in the file, per channel;
+//   - every message is JSON valid against its channel's JSON Schema (types, required fields, nested);
+//   - log times never decrease on a channel;
+//   - with --expect: exactly these channels, each with its schema name and message count.
+//   - with --same-counts: every channel has the same number of messages; with --min-count N: each at least N.
+// Usage: node check_mcap.mjs FILE.mcap [--expect topic=schema:count|*,...] [--same-counts] [--min-count N]
+// Exit 0 and one summary line per channel when every check holds, 1 with the reason otherwise.
+import { readFileSync } from "node:fs";
+import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { crc32 } from "@foxglove/crc";
+
+function fail(message) {
+  console.error(`check_mcap: FAIL: ${message}`);
+  process.exit(1);
+}
+
+const args = process.argv.slice(2);
+if (args.length < 1 || args[0].startsWith("--")) fail("usage: check_mcap.mjs FILE.mcap [--expect topic=schema:count,...]");
+const file = args[0];
+let expect = null;
+let sameCounts = false;
+let minCount = 0;
+for (let i = 1; i < args.length; ++i) {
+  if (args[i] === "--expect") {
+    expect = new Map();
+    for (const item of args[++i].split(",")) {
+      const m = /^([^=]+)=([^:]+):(\d+|\*)$/.exec(item);
+      if (!m) fail(`bad --expect item '${item}' (topic=schema:count)`);
+      expect.set(m[1], { schema: m[2], count: m[3] === "*" ? null : Number(m[3]) });
+    }
+  } else if (args[i] === "--same-counts") sameCounts = true;
+  else if (args[i] === "--min-count") minCount = Number(args[++i]);
+  else fail(`unknown argument ${args[i]}`);
+}
+
+let bytes;
+try {
+  bytes = readFileSync(file);
+} catch (e) {
+  fail(`${file}: ${e.message}`);
+}
+
+// A small JSON Schema checker (the subset the logs use: type, properties, required, items).
+function validate(value, schema, path) {
+  const t = schema.type;
+  const is = {
+    object: (v) => v !== null && typeof v === "object" && !Array.isArray(v),
+    array: Array.isArray,
+    number: (v) => typeof v === "number" && Number.isFinite(v),
+    integer: Number.isInteger,
+    string: (v) => typeof v === "string",
+    boolean: (v) => typeof v === "boolean",
+  };
+  if (t !== undefined) {
+    if (!is[t]) return `${path}: schema type '${t}' not supported by this checker`;
+    if (!is[t](value)) return `${path}: expected ${t}, got ${JSON.stringify(value)?.slice(0, 80)}`;
+  }
+  if (t === "object") {
+    for (const r of schema.required ?? []) if (!(r in value)) return `${path}: missing required field '${r}'`;
+    for (const [k, s] of Object.entries(schema.properties ?? {})) {
+      if (k in value) {
+        const e = validate(value[k], s, `${path}.${k}`);
+        if (e) return e;
+      }
+    }
+  }
+  if (t === "array" && schema.items) {
+    for (let i = 0; i < value.length; ++i) {
+      const e = validate(value[i], schema.items, `${path}[${i}]`);
+      if (e) return e;
+    }
+  }
+  return null;
+}
+
+// 1. Stream: every record in order, CRCs validated.
+const stream = new McapStreamReader({ validateCrcs: true });
+stream.append(bytes);
+const schemas = new Map();
+const channels = new Map();
+const counts = new Map();
+const lastTime = new Map();
+let statistics = null;
+let dataEnd = null;
+let offset = 8; // after the magic: track record offsets to find Data End
+let record;
+try {
+  while ((record = stream.nextRecord())) {
+    switch (record.type) {
+      case "Schema": {
+        const text = new TextDecoder().decode(record.data);
+        let parsed;
+        try {
+          parsed = JSON.parse(text);
+        } catch (e) {
+          fail(`schema ${record.name}: not JSON: ${e.message}`);
+        }
+        if (record.encoding !== "jsonschema") fail(`schema ${record.name}: encoding ${record.encoding}`);
+        schemas.set(record.id, { name: record.name, schema: parsed });
+        break;
+      }
+      case "Channel":
+        if (!channels.has(record.id)) {
+          if (record.schemaId !== 0 && !schemas.has(record.schemaId)) fail(`channel ${record.topic}: unknown schema ${record.schemaId}`);
+          if (record.messageEncoding !== "json") fail(`channel ${record.topic}: message encoding ${record.messageEncoding}`);
+          channels.set(record.id, record);
+          counts.set(record.id, 0);
+        }
+        break;
+      case "Message": {
+        const ch = channels.get(record.channelId);
+        if (!ch) fail(`message on unknown channel ${record.channelId}`);
+        let msg;
+        try {
+          msg = JSON.parse(new TextDecoder().decode(record.data));
+        } catch (e) {
+          fail(`${ch.topic}: message ${counts.get(ch.id)} is not JSON: ${e.message}`);
+        }
+        const err = validate(msg, schemas.get(ch.schemaId).schema, ch.topic);
+        if (err) fail(`message ${counts.get(ch.id)} on ${err}`);
+        const prev = lastTime.get(ch.id);
+        if (prev !== undefined && record.logTime < prev) fail(`${ch.topic}: log time goes back at message ${counts.get(ch.id)}`);
+        lastTime.set(ch.id, record.logTime);
+        counts.set(ch.id, counts.get(ch.id) + 1);
+        break;
+      }
+      case "DataEnd":
+        dataEnd = record;
+        break;
+      case "Statistics":
+        statistics = record;
+        break;
+      default:
+        break;
+    }
+  }
+} catch (e) {
+  fail(`McapStreamReader: ${e.message}`);
+}
+if (!stream.done()) fail("McapStreamReader did not reach the closing magic (truncated file?)");
+if (!dataEnd) fail("no Data End record");
+
+// 2. The data section CRC, independently: Data End is the first record with opcode 0x0F at a record boundary.
+{
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  let at = 8;
+  while (at < bytes.length && bytes[at] !== 0x0f) at += 9 + Number(view.getBigUint64(at + 1, true));
+  if (at >= bytes.length) fail("Data End not found walking the records");
+  const expected = crc32(bytes.subarray(0, at));
+  if (dataEnd.dataSectionCrc !== expected) fail(`data section CRC ${dataEnd.dataSectionCrc} != computed ${expected}`);
+}
+
+// 3. The indexed reader: summary (Schema, Channel, Statistics), footer and summary CRC.
+const readable = {
+  size: async () => BigInt(bytes.length),
+  read: async (o, l) => bytes.subarray(Number(o), Number(o + l)),
+};
+let indexed;
+try {
+  indexed = await McapIndexedReader.Initialize({ readable });
+} catch (e) {
+  fail(`McapIndexedReader: ${e.message}`);
+}
+if (!indexed.statistics) fail("no Statistics record in the summary");
+if (!statistics) fail("McapStreamReader saw no Statistics record");
+let total = 0;
+for (const [id, n] of counts) {
+  total += n;
+  const s = indexed.statistics.channelMessageCounts.get(id) ?? 0n;
+  if (BigInt(n) !== s) fail(`${channels.get(id).topic}: statistics say ${s} messages, the file holds ${n}`);
+}
+if (BigInt(total) !== indexed.statistics.messageCount) fail(`statistics message count ${indexed.statistics.messageCount} != ${total}`);
+if (indexed.channelsById.size !== channels.size) fail(`summary has ${indexed.channelsById.size} channels, data ${channels.size}`);
+if (indexed.schemasById.size !== schemas.size) fail(`summary has ${indexed.schemasById.size} schemas, data ${schemas.size}`);
+
+// 4. Expectations.
+if (expect) {
+  const topics = new Map([...channels.values()].map((c) => [c.topic, c]));
+  for (const [topic, e] of expect) {
+    const c = topics.get(topic);
+    if (!c) fail(`expected channel ${topic} is missing (channels: ${[...topics.keys()].join(", ")})`);
+    const schema = schemas.get(c.schemaId).name;
+    if (schema !== e.schema) fail(`${topic}: schema ${schema}, expected ${e.schema}`);
+    if (e.count !== null && counts.get(c.id) !== e.count) fail(`${topic}: ${counts.get(c.id)} messages, expected ${e.count}`);
+  }
+  for (const topic of topics.keys()) if (!expect.has(topic)) fail(`unexpected channel ${topic}`);
+}
+
+if (sameCounts && new Set(counts.values()).size > 1) fail(`channels differ in message counts: ${[...counts.values()].join(", ")}`);
+for (const [id, n] of counts) if (n < minCount) fail(`${channels.get(id).topic}: ${n} messages, fewer than ${minCount}`);
+for (const [id, c] of channels) console.log(`${c.topic} [${schemas.get(c.schemaId).name}]: ${counts.get(id)} messages`);
+console.log(`check_mcap: OK: ${file}: ${total} messages on ${channels.size} channels, CRCs and statistics agree`);

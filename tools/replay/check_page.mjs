@@ -46,7 +46,7 @@ const tf = [];
 if (tf.length === 0) await fail(`${runFile}: no /tf messages`);
 const baseAt = (t) => {
   let best = tf[0];
-  for (const x of tf) if (x.t <= t + 1e-12) best = x;
+  for (const x of tf) if (x.t <= t + 1e-9) best = x;
   return best.p;
 };
 

@@ -76,7 +76,7 @@ function at(list, t) {
   if (t <= list[0].t) return list[0];
   while (lo < hi) {
     const mid = (lo + hi + 1) >> 1;
-    if (list[mid].t <= t) lo = mid; else hi = mid - 1;
+    if (list[mid].t <= t + 1e-9) lo = mid; else hi = mid - 1;  // tolerance: ns log times in float seconds
   }
   return list[lo];
 }

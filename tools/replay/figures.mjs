@@ -42,6 +42,9 @@ function readRun(label, file) {
   run.pushEnd = pushed.length ? pushed[pushed.length - 1].t : null;
   const hit = run.feet.find((f) => f.in_collision);
   run.collisionTime = hit ? hit.t : null;
+  // The first /scene frame (every 5th tick) that shows the overlap: the snapshot of the collision.
+  const shown = run.scene.find((m) => m.entities.find((e) => e.id === "capsules").cylinders.some((c) => c.color.r > 0.5));
+  run.collisionFrameTime = shown ? shown.t : run.collisionTime;
   const low = run.tf.find((m) => m.transforms[0].translation.z < 0.25);
   run.fallTime = low ? low.t : null;
   const stop = run.status.find((s) => s.safety_state !== "running");
@@ -65,22 +68,23 @@ const runs = specs.map((s) => {
   const scale = 260; // px per m
   const yRange = [-0.40, 0.50], zRange = [0.0, 0.62];
   const pw = (yRange[1] - yRange[0]) * scale, ph = (zRange[1] - zRange[0]) * scale;
-  const offsets = [-0.04, 0.08, 0.16, 0.24, 0.34, 0.46];
+  const offsets = [-0.04, 0.01, 0.10, 0.18, 0.26, 0.34, 0.46]; // s from the push; 0.01: during it
   const left = 150, top = 40, gap = 8, rowGap = 34;
   const cols = offsets.length;
   const width = left + cols * (pw + gap) + 10, height = top + runs.length * (ph + rowGap) + 20;
   const s = [];
   s.push(`<svg xmlns="http://www.w3.org/2000/svg" width="${width.toFixed(0)}" height="${height.toFixed(0)}" font-family="sans-serif" font-size="12">`);
   s.push(`<rect width="100%" height="100%" fill="white"/>`);
-  s.push(`<text x="${left}" y="20" font-size="14">Pat after the push, seen from the front (robot's left on the right); capsules red while two overlap</text>`);
+  s.push(`<text x="${left}" y="20" font-size="14">Pat around the push (magenta arrow), seen from the front (the robot's left on the right): left leg blue, right leg teal, red while two capsules overlap</text>`);
   runs.forEach((run, row) => {
     const t0 = run.pushStart ?? 2.14;
     let times = offsets.map((o) => t0 + o);
     if (run.collisionTime !== null) {
       // The first colliding instant replaces the nearest snapshot.
+      const tc = run.collisionFrameTime;
       let k = 0;
-      times.forEach((t, i) => { if (Math.abs(t - run.collisionTime) < Math.abs(times[k] - run.collisionTime)) k = i; });
-      times[k] = run.collisionTime;
+      times.forEach((t, i) => { if (Math.abs(t - tc) < Math.abs(times[k] - tc)) k = i; });
+      times[k] = tc;
       times.sort((a, b) => a - b);
     }
     const y0 = top + row * (ph + rowGap);

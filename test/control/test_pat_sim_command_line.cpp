@@ -75,6 +75,13 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"sweep --forces 10 --directions 0 --instants T1 --strategies baseline --out /proc/x",
                   "--out /proc/x: cannot create the folder"},
         UsageCase{"step --out /dev/null", "--out /dev/null: exists and is not a folder"},
+        // Run logs and the replay server (issue 17).
+        UsageCase{"step --duration 1 --log /proc/x.mcap", "--log: mcap /proc/x.mcap:"},
+        UsageCase{"stand --log x.mcap", "--log"},
+        UsageCase{"view", "run is required"},
+        UsageCase{"view /dev/null", "/dev/null: not an MCAP file"},
+        UsageCase{"view /nonexistent.mcap", "/nonexistent.mcap: not an MCAP file"},
+        UsageCase{"view " RMPWBC_SOURCE_DIR "/README.md --port 70000", "--port: 70000 is outside [0, 65535]"},
         // Configuration files that are not configuration files (used to run on defaults, or hang on /dev/zero).
         UsageCase{"step --config /tmp", "/tmp: is a directory, not a configuration file"},
         UsageCase{"step --config /dev/null", "/dev/null: is not a regular file"},

@@ -31,6 +31,21 @@ check "$work/push.mcap" --expect "$(per_tick 1150)"
 "$build/sim_host/app/pat-sim" step --duration 0.1 --log /nonexistent-folder/x.mcap > "$work/bad.out" 2>&1
 [ $? -eq 2 ] && grep -q "nonexistent-folder" "$work/bad.out" || { cat "$work/bad.out"; fail "bad --log not refused"; }
 
+# 4. The checker itself fails on a damaged file or a wrong expectation (so that the checks above can fail).
+mkdir -p "$work/damaged"
+size=$(stat -c %s "$work/step.mcap")
+head -c $(( size - 100 )) "$work/step.mcap" > "$work/damaged/truncated"
+cp "$work/step.mcap" "$work/damaged/flipped"
+printf '\x00' | dd of="$work/damaged/flipped" bs=1 seek=$(( size / 2 )) conv=notrunc status=none
+for f in truncated flipped; do
+  node "$src/tools/replay/check_mcap.mjs" "$work/damaged/$f" > "$work/damaged/$f.out" 2>&1 &&
+    fail "check_mcap accepted a $f file"
+  echo "a $f file is refused: $(tail -n 1 "$work/damaged/$f.out")"
+done
+node "$src/tools/replay/check_mcap.mjs" "$work/step.mcap" --expect "$(per_tick 199)" > /dev/null 2>&1 &&
+  fail "check_mcap accepted a wrong message count"
+echo "a wrong expected count is refused"
+
 # Every .mcap written here was checked.
 n=$(ls "$work"/*.mcap | wc -l); [ "$n" -eq 3 ] || fail "expected 3 MCAP files, found $n"
 echo "OK: $n MCAP files read back by @mcap/core"

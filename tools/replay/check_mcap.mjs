@@ -3,6 +3,8 @@
 //   - the data section's CRC-32 (Data End) equals the CRC-32 of the bytes before it (@foxglove/crc);
 //   - the Statistics record's counts equal the messages actually in the file, per channel;
 //   - every message is JSON valid against its channel's JSON Schema (types, required fields, nested);
+//   - every message on a channel whose schema is one of Foxglove's (foxglove.*) is also valid against Foxglove's own
+//     published JSON Schema of that name (@foxglove/schemas), with every field it defines present;
 //   - log times never decrease on a channel;
 //   - with --expect: exactly these channels, each with its schema name and message count.
 //   - with --same-counts: every channel has the same number of messages; with --min-count N: each at least N.
@@ -11,6 +13,8 @@
 import { readFileSync } from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32 } from "@foxglove/crc";
+import foxgloveJsonSchemas from "@foxglove/schemas/jsonschema.js";
+const foxgloveSchemas = foxgloveJsonSchemas;
 
 function fail(message) {
   console.error(`check_mcap: FAIL: ${message}`);
@@ -44,7 +48,7 @@ try {
 }
 
 // A small JSON Schema checker (the subset the logs use: type, properties, required, items).
-function validate(value, schema, path) {
+function validate(value, schema, path, requireAll = false) {
   const t = schema.type;
   const is = {
     object: (v) => v !== null && typeof v === "object" && !Array.isArray(v),
@@ -61,15 +65,16 @@ function validate(value, schema, path) {
   if (t === "object") {
     for (const r of schema.required ?? []) if (!(r in value)) return `${path}: missing required field '${r}'`;
     for (const [k, s] of Object.entries(schema.properties ?? {})) {
+      if (requireAll && !(k in value)) return `${path}: missing field '${k}' of Foxglove's schema`;
       if (k in value) {
-        const e = validate(value[k], s, `${path}.${k}`);
+        const e = validate(value[k], s, `${path}.${k}`, requireAll);
         if (e) return e;
       }
     }
   }
   if (t === "array" && schema.items) {
     for (let i = 0; i < value.length; ++i) {
-      const e = validate(value[i], schema.items, `${path}[${i}]`);
+      const e = validate(value[i], schema.items, `${path}[${i}]`, requireAll);
       if (e) return e;
     }
   }
@@ -121,6 +126,13 @@ try {
         }
         const err = validate(msg, schemas.get(ch.schemaId).schema, ch.topic);
         if (err) fail(`message ${counts.get(ch.id)} on ${err}`);
+        const name = schemas.get(ch.schemaId).name;
+        if (name.startsWith("foxglove.")) {
+          const official = foxgloveSchemas[name.slice("foxglove.".length)];
+          if (!official) fail(`${ch.topic}: ${name} is not one of Foxglove's schemas`);
+          const e2 = validate(msg, official, ch.topic, true);
+          if (e2) fail(`message ${counts.get(ch.id)} against Foxglove's ${name}: ${e2}`);
+        }
         const prev = lastTime.get(ch.id);
         if (prev !== undefined && record.logTime < prev) fail(`${ch.topic}: log time goes back at message ${counts.get(ch.id)}`);
         lastTime.set(ch.id, record.logTime);

@@ -99,6 +99,11 @@ void appendCapsule(Json& e, const std::array<double, 3>& p0, const std::array<do
   appendSphere(e, p1, 2 * radius, color);
 }
 
+void appendCube(Json& e, const std::array<double, 3>& c, const std::array<double, 4>& q, const std::array<double, 3>& size,
+                const Rgba& color) {
+  e["cubes"].push_back(Json{{"pose", poseJson(c, q)}, {"size", vec3Json(size)}, {"color", colorJson(color)}});
+}
+
 void appendSphere(Json& e, const std::array<double, 3>& c, double diameter, const Rgba& color) {
   e["spheres"].push_back(Json{{"pose", poseJson(c, {0, 0, 0, 1})},
                               {"size", vec3Json(diameter, diameter, diameter)},

@@ -41,6 +41,8 @@ Json sceneEntityJson(std::int64_t time_ns, const std::string& frame, const std::
 // entity's lists), a sphere, an arrow from `from` along `vector`, a closed polyline in the z = const plane.
 void appendCapsule(Json& entity, const std::array<double, 3>& p0, const std::array<double, 3>& p1, double radius,
                    const Rgba& color);
+void appendCube(Json& entity, const std::array<double, 3>& center, const std::array<double, 4>& rotation_xyzw,
+                const std::array<double, 3>& size, const Rgba& color);
 void appendSphere(Json& entity, const std::array<double, 3>& center, double diameter, const Rgba& color);
 void appendArrow(Json& entity, const std::array<double, 3>& from, const std::array<double, 3>& vector,
                  double shaft_diameter, const Rgba& color);

@@ -19,6 +19,7 @@ using log::Json;
 using log::Rgba;
 using Pat = robots::Pat;
 
+constexpr Rgba kBaseColor{1.00, 0.53, 0.00, 1.0};
 constexpr Rgba kCapsuleColor{0.20, 0.45, 0.85, 0.9};
 constexpr Rgba kCollisionColor{0.90, 0.10, 0.10, 0.95};
 constexpr Rgba kTargetColor{1.00, 0.60, 0.00, 1.0};
@@ -185,6 +186,8 @@ void PatRunLog::writeScene(const PatRunFrame& f) {
   const std::int64_t t = f.time_ns;
   Json entities = Json::array();
   Json robot = log::sceneEntityJson(t, "world", "capsules");
+  // The base: Pat's URDF body box (0.08 x 0.09 x 0.30 m) at the base origin.
+  log::appendCube(robot, f.body_position[0], f.body_rotation[0], {0.08, 0.09, 0.30}, kBaseColor);
   for (const RunCapsule& c : f.capsules) {
     log::appendCapsule(robot, c.p0, c.p1, c.radius, f.in_collision ? kCollisionColor : kCapsuleColor);
   }

@@ -12,7 +12,7 @@
 //                                                 capsule distance, active collision RMPs, safety state
 //   /feet              [rmpwbc.Feet]              true foot positions and ground reaction forces
 //   /timing            [rmpwbc.Timing]            the controller tick's durations
-//   /scene             [foxglove.SceneUpdate]     capsules (red while two overlap), footstep targets, the stepping
+//   /scene             [foxglove.SceneUpdate]     the base box, capsules (red while two overlap), footstep targets, the stepping
 //                                                 region of the swing foot around the stance foot, the push arrow
 // Times: simulated time in ns from the run's start (log and publish time alike).
 #pragma once

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every MCAP file the suite writes, read back by the independent reader @mcap/core (tools/replay/check_mcap.mjs):
-# the writer's own test file, pat-sim step and push logs; each with its expected channels, schemas and counts.
+# the writer's own test file, pat-sim step and push logs (proposed, no-avoidance); each with its expected channels, schemas and counts.
 # Usage: mcap_read_back.sh BUILD_DIR SOURCE_DIR
 set -uo pipefail
 build=$1; src=$2
@@ -26,6 +26,11 @@ check "$work/step.mcap" --expect "$(per_tick 200)"
 "$build/sim_host/app/pat-sim" push --duration 2.3 --push-force 60 --push-start 2.14 --log "$work/push.mcap" > "$work/push.out"
 rc=$?; [ $rc -le 1 ] || { cat "$work/push.out"; fail "pat-sim push exit $rc"; }
 check "$work/push.mcap" --expect "$(per_tick 1150)"
+# Without the collision RMPs no capsule pair is evaluated: the distance is null, not a number.
+"$build/sim_host/app/pat-sim" push --strategy no-avoidance --duration 2.3 --push-force 60 --push-start 2.14 \
+  --log "$work/push_no_avoidance.mcap" > "$work/push_na.out"
+rc=$?; [ $rc -le 1 ] || { cat "$work/push_na.out"; fail "pat-sim push --strategy no-avoidance exit $rc"; }
+check "$work/push_no_avoidance.mcap" --expect "$(per_tick 1150)"
 
 # 3. A bad --log is a usage error before the run.
 "$build/sim_host/app/pat-sim" step --duration 0.1 --log /nonexistent-folder/x.mcap > "$work/bad.out" 2>&1
@@ -47,5 +52,5 @@ node "$src/tools/replay/check_mcap.mjs" "$work/step.mcap" --expect "$(per_tick 1
 echo "a wrong expected count is refused"
 
 # Every .mcap written here was checked.
-n=$(ls "$work"/*.mcap | wc -l); [ "$n" -eq 3 ] || fail "expected 3 MCAP files, found $n"
+n=$(ls "$work"/*.mcap | wc -l); [ "$n" -eq 4 ] || fail "expected 4 MCAP files, found $n"
 echo "OK: $n MCAP files read back by @mcap/core"

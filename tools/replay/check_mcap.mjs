@@ -58,6 +58,12 @@ function validate(value, schema, path, requireAll = false) {
     string: (v) => typeof v === "string",
     boolean: (v) => typeof v === "boolean",
   };
+  if (Array.isArray(t)) {
+    // A union of simple types, e.g. ["number", "null"].
+    const ok = t.some((u) => (u === "null" ? value === null : is[u] && is[u](value)));
+    if (!ok) return `${path}: expected one of ${t.join("|")}, got ${JSON.stringify(value)?.slice(0, 80)}`;
+    return null;
+  }
   if (t !== undefined) {
     if (!is[t]) return `${path}: schema type '${t}' not supported by this checker`;
     if (!is[t](value)) return `${path}: expected ${t}, got ${JSON.stringify(value)?.slice(0, 80)}`;

@@ -169,7 +169,7 @@ function setTime(t) {
 
   const s = at(run.status, current);
   hud.textContent = `t ${current.toFixed(3)} s   phase ${s.phase}   contact L ${s.in_contact[0] ? 1 : 0} R ${s.in_contact[1] ? 1 : 0}\n` +
-    `capsule distance ${(s.min_capsule_distance * 100).toFixed(1)} cm   active collision RMPs ${s.active_collision_rmps}\n` +
+    `capsule distance ${s.min_capsule_distance === null ? "n/a (no pair evaluated)" : (s.min_capsule_distance * 100).toFixed(1) + " cm"}   active collision RMPs ${s.active_collision_rmps}\n` +
     `safety ${s.safety_state}${s.safety_state === "running" ? "" : " (" + s.safety_reason + ")"}` +
     (robot.cylinders.some((c) => c.color.r > 0.5) ? "   COLLISION" : "");
   slider.value = String(current);

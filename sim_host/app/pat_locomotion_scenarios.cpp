@@ -114,7 +114,6 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   }
 
   LocomotionScenarioResult r;
-  r.region = config.tvr.region;
   const double dt = sim->settings().control_period;
   const auto ticks = static_cast<std::int64_t>(std::llround(o.duration / dt));
   r.table = RunRecorder(columns(), static_cast<std::size_t>(ticks));
@@ -220,7 +219,7 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
     row[k++] = st.active_collision_rmps;
     row[k++] = 1e-3 * static_cast<double>(record.update_ns);
     r.table.addRow(row.data());
-    if (o.record_frames) {
+    if (o.record_frames || o.on_frame) {
       PatRunFrame fr;
       fr.tick = static_cast<std::uint64_t>(s.tick());
       fr.time_ns = std::llround(s.time() * 1e9);
@@ -275,6 +274,7 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       fr.estimate_position = {est.base_position.x(), est.base_position.y(), est.base_position.z()};
       fr.estimate_velocity = {est.base_velocity.x(), est.base_velocity.y(), est.base_velocity.z()};
       fr.heading = config.tvr_heading_from_yaw ? est.yaw : 0.0;
+      fr.region = config.tvr.region;
       fr.phase = gait::toString(st.phase);
       fr.mpc_status = mpc::toString(st.mpc);
       fr.footstep_planned = st.footstep_planned;
@@ -290,7 +290,8 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       fr.control_ns = record.update_ns;
       fr.write_ns = record.write_ns;
       fr.total_ns = record.total_ns;
-      r.frames.push_back(fr);
+      if (o.on_frame) o.on_frame(fr);
+      if (o.record_frames) r.frames.push_back(fr);
     }
     // A stopped or fallen robot teaches nothing more after half a second.
     const bool over = s.fall().fallen() || r.safety_stop;

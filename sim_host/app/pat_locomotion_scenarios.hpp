@@ -43,8 +43,9 @@ struct LocomotionScenarioOptions {
   // simulation, so that the caller can save the run there (fork) and add a push. Returning false ends the run.
   std::int64_t branch_tick = -1;
   std::function<bool(PatSimulation&)> on_branch;
-  // Keep every tick as a PatRunFrame (result.frames) for the MCAP log and the figures (pat_run_log.hpp,
-  // pat_run_figures.hpp); off for sweeps.
+  // Every tick as a PatRunFrame (pat_run_frame.hpp): handed to on_frame (e.g. the MCAP log, pat_run_log.hpp, which
+  // so needs no memory per tick) and, if record_frames, kept in result.frames. Both off for sweeps.
+  std::function<void(const PatRunFrame&)> on_frame;
   bool record_frames = false;
 };
 
@@ -78,7 +79,6 @@ struct LocomotionScenarioResult {
   double real_time_factor = 0.0;
   RunRecorder table;                  // one row per control tick (columns and units: locomotionColumns())
   std::vector<PatRunFrame> frames;    // one per control tick, if options.record_frames
-  planning::SteppingRegionParameters region{};  // the stepping region the controller used
   [[nodiscard]] bool success() const { return !fallen && !safety_stop && self_collisions == 0; }
 };
 

@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/planning/stepping_region.hpp"
+
 namespace rmpwbc::sim {
 
 inline constexpr int kRunJoints = 6;
@@ -46,6 +48,7 @@ struct PatRunFrame {
   // The controller.
   Vec3 estimate_position{}, estimate_velocity{};  // world
   double heading = 0.0;                           // rad, the stepping region's heading frame
+  planning::SteppingRegionParameters region{};    // the stepping region the controller uses (constant in a run)
   const char* phase = "";
   std::array<bool, 2> in_contact{}, touchdown{};
   const char* mpc_status = "";

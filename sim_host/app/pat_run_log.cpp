@@ -166,7 +166,7 @@ void PatRunLog::record(const PatRunFrame& f) {
   if (scene_ == 0) {
     // /scene is announced with the first frame, when the stepping region is known; its parameters go into the
     // channel's metadata (the figures draw both regions from them).
-    const auto& r = settings_.region;
+    const auto& r = f.region;
     auto num = [](double v) { return std::to_string(v); };
     const std::map<std::string, std::string> metadata{
         {"region_type", r.type == planning::SteppingRegionType::kConservative ? "conservative" : "extended"},
@@ -203,7 +203,7 @@ void PatRunLog::writeScene(const PatRunFrame& f) {
   if (f.in_contact[0] != f.in_contact[1]) {
     const int stance = f.in_contact[0] ? 0 : 1;
     const double side = stance == 1 ? 1.0 : -1.0;  // the swing foot's own side: left (+y) when the right foot stands
-    const auto& r = settings_.region;
+    const auto& r = f.region;
     const Vec3& o = f.foot_position[static_cast<std::size_t>(stance)];
     double y_own_min = 0.0, y_other = 0.0;
     if (r.type == planning::SteppingRegionType::kConservative) {

@@ -21,7 +21,6 @@
 #include <memory>
 #include <string>
 
-#include "firmware/planning/stepping_region.hpp"
 #include "sim_host/app/pat_run_frame.hpp"
 
 namespace rmpwbc::log {
@@ -32,7 +31,6 @@ namespace rmpwbc::sim {
 
 struct PatRunLogSettings {
   std::string urdf_path;  // published on /robot_description; empty: the source tree's codegen/robots/pat.urdf
-  planning::SteppingRegionParameters region{};     // the controller's stepping region (drawn in /scene)
   int scene_every_ticks = 5;                       // 100 Hz at Pat's 500 Hz control
 };
 
@@ -44,8 +42,6 @@ class PatRunLog {
   PatRunLog(const PatRunLog&) = delete;
   PatRunLog& operator=(const PatRunLog&) = delete;
 
-  // The stepping region drawn in /scene (known once the configuration is read).
-  void setRegion(const planning::SteppingRegionParameters& region) { settings_.region = region; }
   void record(const PatRunFrame& frame);
   // Writes the summary and closes; throws std::runtime_error on an I/O error.
   void close();

@@ -38,14 +38,11 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
     }
   }
   LocomotionScenarioOptions run_options = lo;
-  run_options.record_frames = log != nullptr || !options.out.empty();
+  // Encoded tick by tick as the run goes: a long run needs no memory per tick for its log.
+  if (log) run_options.on_frame = [&log](const PatRunFrame& f) { log->record(f); };
   const LocomotionScenarioResult r = runLocomotionScenario(run_options);
   if (!options.out.empty()) writeLocomotionOutputs(lo, r, options.out);
-  if (log) {
-    log->setRegion(r.region);
-    for (const PatRunFrame& f : r.frames) log->record(f);
-    log->close();
-  }
+  if (log) log->close();
   const bool push = lo.scenario == "push";
   std::printf("%s%s%s: %s after %.3f s simulated (%.2f s wall, real-time factor %.1f), %s state\n",
               lo.scenario.c_str(), push ? " " : "", push ? toString(lo.strategy) : "",

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-${FUZZ_SECONDS:-60}}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(mit_motor_bus mip_imu mocap_packet config_file urdf_parser); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(mit_motor_bus mip_imu mocap_packet config_file urdf_parser model_eval); fi
 scripts/install-deps.sh
 CXX=${FUZZ_CXX:-clang++-14}
 command -v "$CXX" >/dev/null || CXX=clang++
@@ -23,6 +23,7 @@ declare -A sources=(
   [mocap_packet]="hal/mocap/mocap_packet.cpp"
   [config_file]="firmware/config/config_file.cpp firmware/control/locomotion_config_file.cpp"
   [urdf_parser]="codegen/urdf/urdf_parser.cpp"
+  [model_eval]="codegen/tools/model_eval_input.cpp"
 )
 declare -A libs=([urdf_parser]="-ltinyxml2")
 status=0

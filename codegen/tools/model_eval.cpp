@@ -15,13 +15,12 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "codegen/reference/reference_model.hpp"
-#include "firmware/config/strict_number.hpp"
+#include "codegen/tools/model_eval_input.hpp"
 #include "rmpwbc/robots/mini_cheetah_model.hpp"
 #include "rmpwbc/robots/pat_model.hpp"
 
@@ -29,50 +28,11 @@ namespace {
 
 using nlohmann::json;
 
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-constexpr double kMaxPosition = 1e3;       // m or rad: beyond, sin/cos lose all precision
-constexpr double kMaxVelocity = 1e4;       // m/s or rad/s: beyond, the bias terms (v^2) approach overflow
-constexpr std::size_t kMaxStdinBytes = 1 << 20;
-
-std::string shortNumber(double x) {
-  std::ostringstream s;
-  s << x;
-  return s.str();
-}
+using InputError = rmpwbc::codegen::ModelEvalInputError;
 
 int usage(const std::string& why) {
   std::cerr << "model-eval: " << why << "\n(run model-eval --help for usage)\n";
   return 2;
-}
-
-std::vector<double> parseList(const std::string& text, const char* what) {
-  std::vector<double> out;
-  std::string t = text;
-  for (char& c : t) {
-    if (c == ',') c = ' ';
-  }
-  std::istringstream in(t);
-  std::string tok;
-  while (in >> tok) {
-    std::string why;
-    const std::optional<double> x = rmpwbc::config::parseStrictDouble(tok, why);  // decimal, finite, whole token
-    if (!x) throw InputError(std::string(what) + ": malformed number '" + tok + "' (" + why + ")");
-    out.push_back(*x);
-  }
-  return out;
-}
-
-std::vector<double> jsonList(const json& j, const char* what) {
-  if (!j.is_array()) throw InputError(std::string(what) + " must be an array of numbers");
-  std::vector<double> out;
-  for (const auto& x : j) {
-    if (!x.is_number()) throw InputError(std::string(what) + " must contain numbers only");
-    out.push_back(x.get<double>());
-  }
-  return out;
 }
 
 // True if every number in `j` is finite (nlohmann writes NaN and inf as null: a silent loss).
@@ -121,38 +81,11 @@ json conventions() {
 template <class Robot>
 json evaluate(const std::vector<double>& qin, const std::vector<double>& vin, const std::string& urdf,
               bool use_reference, json& warnings) {
-  if (static_cast<int>(qin.size()) != Robot::kNq) {
-    throw InputError("q has " + std::to_string(qin.size()) + " numbers, the robot needs nq = " + std::to_string(Robot::kNq));
-  }
-  if (static_cast<int>(vin.size()) != Robot::kNv) {
-    throw InputError("v has " + std::to_string(vin.size()) + " numbers, the robot needs nv = " + std::to_string(Robot::kNv));
-  }
   typename Robot::ConfigVector q;
   typename Robot::TangentVector v;
-  for (int k = 0; k < Robot::kNq; ++k) q[k] = qin[static_cast<std::size_t>(k)];
-  for (int k = 0; k < Robot::kNv; ++k) v[k] = vin[static_cast<std::size_t>(k)];
-  if (!q.allFinite() || !v.allFinite()) throw InputError("q and v must be finite numbers");
-  for (int k = 0; k < Robot::kNq; ++k) {
-    if ((k < 3 || k >= 7) && std::abs(q[k]) > kMaxPosition) {
-      throw InputError("q[" + std::to_string(k) + "] = " + shortNumber(q[k]) + " is beyond +-1e3 (m or rad)");
-    }
-  }
-  for (int k = 0; k < Robot::kNv; ++k) {
-    if (std::abs(v[k]) > kMaxVelocity) {
-      throw InputError("v[" + std::to_string(k) + "] = " + shortNumber(v[k]) + " is beyond +-1e4 (m/s or rad/s)");
-    }
-  }
-  // stableNorm: the plain norm of a 1e300 quaternion overflows to inf and normalises it to NaN.
-  const double qn = q.template segment<4>(3).stableNorm();
-  if (qn < 1e-6) throw InputError("the base quaternion (q[3..6]) is zero");
-  if (qn < 1e-3 || qn > 1e3) {
-    throw InputError("the base quaternion (q[3..6]) has norm " + shortNumber(qn) +
-                     ", outside [1e-3, 1e3]: not a rotation written with a scale error");
-  }
-  if (std::abs(qn - 1.0) > 1e-9) {
-    warnings.push_back("the base quaternion had norm " + std::to_string(qn) + " and was normalised");
-    q.template segment<4>(3) /= qn;
-  }
+  std::vector<std::string> state_warnings;
+  rmpwbc::codegen::checkModelEvalState<Robot>(qin, vin, q, v, state_warnings);
+  for (const std::string& w : state_warnings) warnings.push_back(w);
   auto d = std::make_unique<typename Robot::Data>();
   Robot::updateKinematics(*d, q, v);
   Robot::computeMassMatrix(*d);
@@ -279,30 +212,18 @@ int main(int argc, char** argv) {
     std::vector<double> q, v;
     if (have_q) {
       if (robot.empty()) return usage("--q needs a robot name");
-      q = parseList(q_text, "q");
-      if (have_v) v = parseList(v_text, "v");
+      q = rmpwbc::codegen::parseModelEvalList(q_text, "q");
+      if (have_v) v = rmpwbc::codegen::parseModelEvalList(v_text, "v");
     } else {
       // Bounded read: an endless stdin (/dev/zero, a stuck pipe of blanks) must not grow without limit.
-      std::string text(kMaxStdinBytes + 1, '\0');
+      std::string text(rmpwbc::codegen::kModelEvalMaxStdinBytes + 1, '\0');
       std::cin.read(text.data(), static_cast<std::streamsize>(text.size()));
       text.resize(static_cast<std::size_t>(std::cin.gcount()));
-      if (text.size() > kMaxStdinBytes) throw InputError("stdin is larger than 1 MiB: not a state");
-      json in;
-      try {
-        in = json::parse(text);
-      } catch (const json::parse_error& e) {
-        throw InputError(std::string("stdin is not valid JSON: ") + e.what());
-      }
-      if (!in.is_object()) throw InputError("stdin must be a JSON object {\"robot\", \"q\", \"v\"}");
-      if (!in.contains("robot") || !in["robot"].is_string()) throw InputError("missing \"robot\" (a string)");
-      if (!robot.empty() && robot != in["robot"].get<std::string>()) throw InputError("robot given twice, differently");
-      robot = in["robot"].get<std::string>();
-      if (!in.contains("q")) throw InputError("missing \"q\"");
-      q = jsonList(in["q"], "q");
-      if (in.contains("v")) {
-        v = jsonList(in["v"], "v");
-        have_v = true;
-      }
+      rmpwbc::codegen::ModelEvalRequest request = rmpwbc::codegen::parseModelEvalJson(text, robot);
+      robot = request.robot;
+      q = std::move(request.q);
+      v = std::move(request.v);
+      have_v = request.has_v;
     }
     json out;
     if (robot == "pat") {

@@ -92,6 +92,11 @@ class BipedLocomotionController {
     override_pending_ = true;
   }
   void resetSafety() { supervisor_.reset(); }
+  // The whole-body controller's QP settings, between ticks (no allocation). A QP that fails is tolerated for
+  // SafetyLimits::max_controller_fault_ticks ticks (the WBIC keeps the MPC forces), then the supervisor stops
+  // with kControllerFault; the fault injection (pat-sim faults qp-failing) uses this to make every solve fail.
+  void setWbcQpSettings(const qp::QpSettings& settings) { wbc_.setQpSettings(settings); }
+  [[nodiscard]] const qp::QpSettings& wbcQpSettings() const { return wbc_.qpSettings(); }
 
   // Start-up only: who solves the MPC (mpc_handoff.hpp). With kExternal, after each update() a caller takes
   // newMpcRequest() (non-null on the tick a request was posted), solves it with solveMpcRequest() on an MPC

@@ -109,6 +109,9 @@ class WholeBodyController {
     return true;
   }
   [[nodiscard]] const WbcConfig& config() const { return config_; }
+  // The WBIC QP solver's settings (Wbic::setQpSettings): between ticks, no allocation.
+  void setQpSettings(const qp::QpSettings& settings) { wbic_.setQpSettings(settings); }
+  [[nodiscard]] const qp::QpSettings& qpSettings() const { return wbic_.qpSettings(); }
 
   // Replaces the configured built-in hierarchy by user tasks (start-up). The pointers must outlive the controller
   // and are not deep-copied by copying it. Pass count 0 to return to config().hierarchy.

@@ -1,5 +1,7 @@
 #include "sim_host/app/pat_fault_injection.hpp"
 
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -61,7 +63,8 @@ class SensorFault final : public PatSimulation::SensorFaultHook {
 
 bool isSensorFault(FaultClass f) {
   return f != FaultClass::kOneMotorSilent && f != FaultClass::kAllMotorsSilent && f != FaultClass::kMotorErrorCode &&
-         f != FaultClass::kBusOff && f != FaultClass::kCorruptAndForeignFrames;
+         f != FaultClass::kBusOff && f != FaultClass::kCorruptAndForeignFrames && f != FaultClass::kLateReplies &&
+         f != FaultClass::kQpFailing;
 }
 
 // Motor- and bus-side injections, on the device side of the in-process CAN bus.
@@ -92,6 +95,41 @@ void injectBadFrames(MitBusActuation<6>& act) {
   for (const auto& f : {shorty, garbage, stranger}) act.bus().device().send(f);
 }
 
+// Late replies: on every second tick the left hip's reply is held back until after that tick's read() (as if it
+// arrived after the driver stopped waiting, reply_timeout), and put on the wire just before the next tick's reply.
+// Runs between ticks, when the motors' replies are queued for the driver.
+class LateReplies {
+ public:
+  void apply(MitBusActuation<6>& act) {
+    std::array<hal::can::CanFrame, hal::can::InProcessBus::kQueueCapacity> queued{};
+    std::size_t n = 0;
+    while (n < queued.size() && act.bus().host().receive(queued[n], std::chrono::microseconds{0}) ==
+                                    hal::can::CanStatus::kOk) {
+      ++n;
+    }
+    const bool hold = (tick_++ % 2) == 0;
+    if (has_held_) {
+      act.bus().device().send(held_);  // last tick's reply first: the driver keeps the newest
+      has_held_ = false;
+    }
+    const std::uint8_t late_id = hal::motor::patJointMapping()[1].motor_id;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint8_t id = 0;
+      if (hold && hal::motor::replyMotorId(queued[i], id) == hal::motor::CodecError::kNone && id == late_id) {
+        held_ = queued[i];
+        has_held_ = true;
+        continue;
+      }
+      act.bus().device().send(queued[i]);
+    }
+  }
+
+ private:
+  std::uint64_t tick_ = 0;
+  hal::can::CanFrame held_{};
+  bool has_held_ = false;
+};
+
 bool safeCommand(const io::CommandFrame<6>& c, safety::SafetyState state) {
   for (const io::JointCommand& j : c.joints) {
     if (j.kp != 0.0 || j.tau_ff != 0.0 || j.q_des != 0.0 || j.qd_des != 0.0) return false;
@@ -117,6 +155,10 @@ const std::vector<FaultClassInfo>& faultClasses() {
        "left knee motor sets error code 3; Pat's motors answer with the 6-byte reply, which has no error field, so it "
        "cannot be seen (the 8-byte variant is flagged: MotorBus unit test)",
        false, FaultReason::kNone},
+      {FaultClass::kLateReplies, "late-replies",
+       "left hip's reply arrives after the driver stopped waiting on every second tick (the next read finds two and "
+       "keeps the newest)",
+       false, FaultReason::kNone},
       {FaultClass::kBusOff, "bus-off", "CAN bus off (every send and receive fails)", true, FaultReason::kSensorFault},
       {FaultClass::kCorruptAndForeignFrames, "corrupt-frames",
        "every tick a 3-byte frame, an 8-byte garbage frame and a frame from unknown id 0x7E", false,
@@ -133,6 +175,10 @@ const std::vector<FaultClassInfo>& faultClasses() {
        "accelerometer x bias of +150 m/s^2: the leg-kinematics update keeps the estimate bounded (below the 3 m/s "
        "divergence limit, which the supervisor unit test trips)",
        false, FaultReason::kNone},
+      {FaultClass::kQpFailing, "qp-failing",
+       "every WBIC QP solve fails (its solver set to reject every Hessian as ill-conditioned); each failing tick "
+       "keeps the MPC forces",
+       true, FaultReason::kControllerFault},
       {FaultClass::kJointPositionLimit, "joint-position-limit", "left knee encoder slips by +3 rad", true,
        FaultReason::kJointPositionLimit},
       {FaultClass::kJointVelocityLimit, "joint-velocity-limit", "left abduction velocity reads 200 rad/s", true,
@@ -167,6 +213,7 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
   if (isSensorFault(fault)) sim->setSensorFaultHook(&sensor_fault);
   const auto ticks = static_cast<std::int64_t>(std::llround((o.inject_at + o.observe_for) / dt));
   bool commanded = false, injected = false;
+  LateReplies late_replies;
   // The controller checks a copy of each frame (its SensorMonitor); the same monitor here reports the bits it saw.
   safety::SensorMonitor<6> monitor;
   safety::SafetyState logged_state = safety::SafetyState::kRunning;
@@ -178,9 +225,15 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
     // The simulator's clock after this tick is the next tick's time: inject so the next tick sees the fault.
     if (!injected && s.time() >= o.inject_at - 1e-9) {
       applyMotorFault(fault, *act);
+      if (fault == FaultClass::kQpFailing) {
+        qp::QpSettings qp_settings = controller->wbcQpSettings();
+        qp_settings.min_pivot_ratio = 1.0;  // min(diag L)^2 <= max(diag L)^2 always: "not convex", every solve
+        controller->setWbcQpSettings(qp_settings);
+      }
       injected = true;
     }
     if (injected && fault == FaultClass::kCorruptAndForeignFrames) injectBadFrames(*act);
+    if (injected && fault == FaultClass::kLateReplies) late_replies.apply(*act);
     io::SensorFrame<6> checked = s.lastSensors();
     monitor.check(checked);
     r.sensor_flags |= checked.fault_flags;

@@ -6,7 +6,7 @@
 //
 // Where the fault enters: motor and bus faults through the emulated motors and the in-process CAN bus (the same
 // driver code as on the robot); sensor faults through the simulator's sensor hook (what a broken IMU, cable or
-// driver would hand the controller). Used by `pat-sim faults` (the README's table) and its test.
+// driver would hand the controller); the QP failing through the whole-body controller's QP settings. Used by `pat-sim faults` (the README's table) and its test.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +20,7 @@ namespace rmpwbc::sim {
 enum class FaultClass {
   kOneMotorSilent,
   kAllMotorsSilent,
+  kLateReplies,
   kMotorErrorCode,
   kBusOff,
   kCorruptAndForeignFrames,
@@ -31,6 +32,7 @@ enum class FaultClass {
   kNanImuRate,
   kNanMocap,
   kEstimatorDivergence,
+  kQpFailing,
   kJointPositionLimit,
   kJointVelocityLimit,
   kTorqueSaturation,

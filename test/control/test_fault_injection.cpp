@@ -37,6 +37,9 @@ TEST_P(FaultInjection, GetsItsDefinedReaction) {
     if (info.fault == FaultClass::kMocapLost) {
       EXPECT_NE(r.sensor_flags & io::kFaultMocapStale, 0u);
     }
+    if (info.fault == FaultClass::kLateReplies) {
+      EXPECT_NE(r.sensor_flags & io::kFaultJointStale, 0u) << "the held-back ticks are seen as stale";
+    }
     if (info.fault == FaultClass::kNanMocap) {
       EXPECT_NE(r.sensor_flags & io::kFaultMocapInvalid, 0u);
     }

@@ -55,6 +55,12 @@ ModelEvalRequest parseModelEvalJson(std::string_view text, const std::string& ro
     in = json::parse(text);
   } catch (const json::parse_error& e) {
     throw ModelEvalInputError(std::string("stdin is not valid JSON: ") + e.what());
+  } catch (const json::out_of_range& e) {
+    // A number beyond the double range ("1e3300"): valid JSON text, but not a number we can hold (found by
+    // fuzzing: test/fuzz/corpus/model_eval/crash-f0519fe15f392457c9946e8e477f0a5327e02db3).
+    throw ModelEvalInputError(std::string("stdin has a number outside the range of a double: ") + e.what());
+  } catch (const json::exception& e) {
+    throw ModelEvalInputError(std::string("stdin could not be read as JSON: ") + e.what());
   }
   if (!in.is_object()) throw ModelEvalInputError("stdin must be a JSON object {\"robot\", \"q\", \"v\"}");
   if (!in.contains("robot") || !in["robot"].is_string()) throw ModelEvalInputError("missing \"robot\" (a string)");

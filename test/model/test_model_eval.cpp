@@ -118,7 +118,8 @@ TEST(modelEval, BadInputIsRejectedClearly) {
        "v[0] = 1e+300 is beyond +-1e4", 1},
       {"pat --q \"0 0 0.45 0 0 0 1 0.16 -0.46 1e5 -0.16 -0.46 1.2\"", "", "q[9] = 100000 is beyond +-1e3", 1},
       {"pat --q \"0x1 0 0.45 0 0 0 1 0.16 -0.46 1.2 -0.16 -0.46 1.2\"", "", "malformed number '0x1'", 1},
-      {"", "{\"robot\":\"pat\",\"q\":[0,0,0.45,0,0,0,1e400,0,0,0,0,0,0]}", "number overflow", 1},
+      {"", "{\"robot\":\"pat\",\"q\":[0,0,0.45,0,0,0,1e400,0,0,0,0,0,0]}",
+       "stdin has a number outside the range of a double: [json.exception.out_of_range.406] number overflow", 1},
       {"< /dev/zero", "", "stdin is larger than 1 MiB", 1},
       {"--v \"1\"", "", "--v requires --q", 2},
   };

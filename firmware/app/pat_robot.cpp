@@ -127,6 +127,7 @@ int PatRobot::run(const std::atomic<int>& stop_signal) {
       record_.wake_latency_ns = wake.woke_ns - wake.scheduled_ns;
       record_.overrun = wake.overrun;
       record_.missed_deadlines = wake.missed;
+      checkDeadline(wake.overrun, wake.missed);
       tick(wake.scheduled_ns, shutdown);
     } else {
       // Lockstep: time is the simulator's (one period per tick). Without a bus there is nothing to step with, so
@@ -140,6 +141,25 @@ int PatRobot::run(const std::atomic<int>& stop_signal) {
     if (shutdown && lifecycle_.state() == LifecycleState::kOff) break;
   }
   return 0;
+}
+
+void PatRobot::checkDeadline(bool overrun, std::uint32_t missed) {
+  const OverrunVerdict verdict = overrun_guard_.update(overrun, missed);
+  if (verdict != OverrunVerdict::kGapTooLong && verdict != OverrunVerdict::kPersistentOverrun) return;
+  // Only where the motors hold stiffness: in HOLD and STEP a gap leaves them executing a stale command.
+  const LifecycleState s = lifecycle_.state();
+  if (s != LifecycleState::kHold && s != LifecycleState::kStep) return;
+  if (verdict == OverrunVerdict::kGapTooLong) {
+    std::snprintf(reason_buffer_.data(), reason_buffer_.size(),
+                  "tick overran its deadline: %u deadlines (%u ms) missed, more than %u", missed,
+                  missed * static_cast<std::uint32_t>(config_.period_us) / 1000u,
+                  overrun_guard_.limits().max_missed_deadlines);
+  } else {
+    std::snprintf(reason_buffer_.data(), reason_buffer_.size(),
+                  "tick overran its deadline: %u consecutive overruns, more than %u",
+                  overrun_guard_.consecutiveOverruns(), overrun_guard_.limits().max_consecutive_overruns);
+  }
+  lifecycle_.fault(tick_, reason_buffer_.data());
 }
 
 void PatRobot::tick(std::int64_t now_ns, bool shutdown) {

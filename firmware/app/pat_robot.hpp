@@ -20,6 +20,7 @@
 #include "firmware/app/hold_ramp.hpp"
 #include "firmware/app/mpc_worker.hpp"
 #include "firmware/app/nonrealtime_service.hpp"
+#include "firmware/app/overrun_guard.hpp"
 #include "firmware/app/robot_config.hpp"
 #include "firmware/app/robot_lifecycle.hpp"
 #include "firmware/control/biped_locomotion_controller.hpp"
@@ -58,6 +59,7 @@ class PatRobot {
 
  private:
   void tick(std::int64_t now_ns, bool shutdown);
+  void checkDeadline(bool overrun, std::uint32_t missed);
   void readSensors(std::int64_t now_ns);
   void takeOperatorCommand();
   void enterState();
@@ -88,6 +90,7 @@ class PatRobot {
   std::unique_ptr<CommandRing> commands_;
   NonRealtimeService service_;
   RobotLifecycle lifecycle_;
+  OverrunGuard overrun_guard_;  // real-time mode: a gap or persistent overruns with the motors stiff -> DAMPING
   HoldRamp<kJoints> ramp_;
 
   io::SensorFrame<kJoints> sensors_{};

@@ -148,43 +148,43 @@ bool FaultRunResult::asDefined() const {
 const std::vector<FaultClassInfo>& faultClasses() {
   static const std::vector<FaultClassInfo> k = {
       {FaultClass::kOneMotorSilent, "one-motor-silent", "left hip motor stops answering", true,
-       FaultReason::kSensorFault},
+       FaultReason::kSensorFault, "Hil.stale-motor"},
       {FaultClass::kAllMotorsSilent, "all-motors-silent", "all six motors stop answering", true,
-       FaultReason::kSensorFault},
+       FaultReason::kSensorFault, nullptr},
       {FaultClass::kMotorErrorCode, "motor-error-code",
        "left knee motor sets error code 3; Pat's motors answer with the 6-byte reply, which has no error field, so it "
        "cannot be seen (the 8-byte variant is flagged: MotorBus unit test)",
-       false, FaultReason::kNone},
+       false, FaultReason::kNone, nullptr},
       {FaultClass::kLateReplies, "late-replies",
        "left hip's reply arrives after the driver stopped waiting on every second tick (the next read finds two and "
        "keeps the newest)",
-       false, FaultReason::kNone},
-      {FaultClass::kBusOff, "bus-off", "CAN bus off (every send and receive fails)", true, FaultReason::kSensorFault},
+       false, FaultReason::kNone, "Hil.late-replies"},
+      {FaultClass::kBusOff, "bus-off", "CAN bus off (every send and receive fails)", true, FaultReason::kSensorFault, nullptr},
       {FaultClass::kCorruptAndForeignFrames, "corrupt-frames",
        "every tick a 3-byte frame, an 8-byte garbage frame and a frame from unknown id 0x7E", false,
-       FaultReason::kNone},
-      {FaultClass::kImuSilent, "imu-silent", "IMU delivers no valid sample", true, FaultReason::kSensorFault},
+       FaultReason::kNone, "Hil.bad-frames"},
+      {FaultClass::kImuSilent, "imu-silent", "IMU delivers no valid sample", true, FaultReason::kSensorFault, "Hil.stale-imu"},
       {FaultClass::kImuGarbage, "imu-garbage", "IMU values decoded from a corrupt packet (non-unit quaternion, 1e4 rad/s)",
-       true, FaultReason::kSensorFault},
-      {FaultClass::kImuFrozen, "imu-frozen", "IMU repeats one identical sample", true, FaultReason::kSensorFault},
-      {FaultClass::kMocapLost, "mocap-lost", "motion capture delivers nothing", false, FaultReason::kNone},
-      {FaultClass::kNanJointVelocity, "nan-joint", "left hip velocity reads NaN", true, FaultReason::kSensorFault},
-      {FaultClass::kNanImuRate, "nan-imu", "IMU roll rate reads NaN", true, FaultReason::kSensorFault},
-      {FaultClass::kNanMocap, "nan-mocap", "motion-capture height reads NaN", false, FaultReason::kNone},
+       true, FaultReason::kSensorFault, "Hil.imu-checksum"},
+      {FaultClass::kImuFrozen, "imu-frozen", "IMU repeats one identical sample", true, FaultReason::kSensorFault, "Hil.imu-frozen"},
+      {FaultClass::kMocapLost, "mocap-lost", "motion capture delivers nothing", false, FaultReason::kNone, "Hil.stale-mocap"},
+      {FaultClass::kNanJointVelocity, "nan-joint", "left hip velocity reads NaN", true, FaultReason::kSensorFault, nullptr},
+      {FaultClass::kNanImuRate, "nan-imu", "IMU roll rate reads NaN", true, FaultReason::kSensorFault, nullptr},
+      {FaultClass::kNanMocap, "nan-mocap", "motion-capture height reads NaN", false, FaultReason::kNone, "Hil.mocap-nan"},
       {FaultClass::kEstimatorDivergence, "estimator-divergence",
        "accelerometer x bias of +150 m/s^2: the leg-kinematics update keeps the estimate bounded (below the 3 m/s "
        "divergence limit, which the supervisor unit test trips)",
-       false, FaultReason::kNone},
+       false, FaultReason::kNone, nullptr},
       {FaultClass::kQpFailing, "qp-failing",
        "every WBIC QP solve fails (its solver set to reject every Hessian as ill-conditioned); each failing tick "
        "keeps the MPC forces",
-       true, FaultReason::kControllerFault},
+       true, FaultReason::kControllerFault, nullptr},
       {FaultClass::kJointPositionLimit, "joint-position-limit", "left knee encoder slips by +3 rad", true,
-       FaultReason::kJointPositionLimit},
+       FaultReason::kJointPositionLimit, nullptr},
       {FaultClass::kJointVelocityLimit, "joint-velocity-limit", "left abduction velocity reads 200 rad/s", true,
-       FaultReason::kJointVelocityLimit},
+       FaultReason::kJointVelocityLimit, nullptr},
       {FaultClass::kTorqueSaturation, "torque-saturation", "left hip reports its effort limit continuously", true,
-       FaultReason::kTorqueSaturation},
+       FaultReason::kTorqueSaturation, nullptr},
   };
   return k;
 }
@@ -258,14 +258,14 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
 
 std::string formatFaultTable(const std::vector<FaultRunResult>& results, const FaultRunOptions& o) {
   std::string out;
-  char line[768];
+  char line[1024];
   std::snprintf(line, sizeof line,
                 "Fault injected at %.1f s of stepping in place (seed %llu), observed for %.1f s after it.\n\n",
                 o.inject_at, static_cast<unsigned long long>(o.seed), o.observe_for);
   out += line;
   out += "| fault | injection | detected after | reaction (supervisor reason) | end state | fell | motors safe | "
-         "in log | as defined |\n";
-  out += "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+         "in log | as defined | also through the firmware |\n";
+  out += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const FaultRunResult& r : results) {
     char detected[64];
     if (r.detected) {
@@ -286,10 +286,11 @@ std::string formatFaultTable(const std::vector<FaultRunResult>& results, const F
                                                     std::snprintf(hex, sizeof hex, "%x", r.sensor_flags);
                                                     return std::string(hex);
                                                   }() + ")";
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r.info.name,
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r.info.name,
                   r.info.injection, detected, reaction.c_str(), safety::toString(r.final_state), fell,
                   r.detected ? (r.motors_safe ? "yes" : "NO") : "n/a (running)",
-                  r.detected ? (r.logged ? "yes" : "NO") : "flags only", r.asDefined() ? "yes" : "NO");
+                  r.detected ? (r.logged ? "yes" : "NO") : "flags only", r.asDefined() ? "yes" : "NO",
+                  r.info.firmware_test != nullptr ? r.info.firmware_test : "-");
     out += line;
   }
   return out;

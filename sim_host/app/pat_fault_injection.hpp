@@ -44,6 +44,9 @@ struct FaultClassInfo {
   const char* injection;    // what is done to the robot
   bool must_stop;           // the defined reaction is a safety stop (else: keep walking, degraded)
   safety::FaultReason expected_reason;  // the supervisor reason a stop must give (kNone when must_stop is false)
+  // The same fault class injected through the firmware: pat-sim hil against pat-firmware, the ctest of
+  // test/hil/hil_scenarios.sh (label hil) that checks its lifecycle reaction; nullptr when there is none.
+  const char* firmware_test = nullptr;
 };
 
 // Every fault class, in table order.

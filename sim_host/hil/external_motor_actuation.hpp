@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <memory>
 
@@ -24,6 +25,40 @@ enum class CollectResult : std::uint8_t {
   kClosed,    // the robot program closed the bus (it went OFF or exited)
 };
 
+// Between the emulated motors and the wire: holds back one motor's reply while hold() is set, to be put on the
+// wire later (releaseHeld()): a reply that comes after the program stopped waiting for it.
+class LateReplyTransport final : public hal::can::CanTransport {
+ public:
+  explicit LateReplyTransport(hal::can::CanTransport& inner) : inner_(inner) {}
+  void setLateMotor(int motor_id) { late_id_ = motor_id; }
+  void hold(bool on) { hold_ = on; }
+  hal::can::CanStatus send(const hal::can::CanFrame& frame) override {
+    std::uint8_t id = 0;
+    if (hold_ && late_id_ >= 0 && hal::motor::replyMotorId(frame, id) == hal::motor::CodecError::kNone &&
+        id == late_id_) {
+      held_ = frame;
+      has_held_ = true;
+      return hal::can::CanStatus::kOk;
+    }
+    return inner_.send(frame);
+  }
+  hal::can::CanStatus receive(hal::can::CanFrame& frame, std::chrono::microseconds timeout) override {
+    return inner_.receive(frame, timeout);
+  }
+  void releaseHeld() {
+    if (has_held_) inner_.send(held_);
+    has_held_ = false;
+  }
+  [[nodiscard]] bool active() const { return late_id_ >= 0; }
+
+ private:
+  hal::can::CanTransport& inner_;
+  int late_id_ = -1;
+  bool hold_ = false;
+  bool has_held_ = false;
+  hal::can::CanFrame held_{};
+};
+
 template <int kJoints>
 class ExternalMotorActuation final : public JointActuation<kJoints> {
  public:
@@ -32,15 +67,15 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
 
   ExternalMotorActuation(hal::can::CanTransport& device_side, const Mapping& mapping,
                          const motors::EmulatedMotorSettings& settings = {})
-      : transport_(device_side), mapping_(mapping), settings_(settings) {
-    motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(transport_, mapping_, settings_);
+      : transport_(device_side), replies_(device_side), mapping_(mapping), settings_(settings) {
+    motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(replies_, mapping_, settings_);
   }
 
   // A fresh set of motor controllers at the joints' state, each with one reply queued (as after "enter motor
   // mode"): the state an in-process run starts from (MitBusActuation::reset), so that a hardware-in-the-loop run
   // released at this instant continues exactly as the in-process run does.
   void reset(const JointVector& q, const JointVector& qd) override {
-    motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(transport_, mapping_, settings_);
+    motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(replies_, mapping_, settings_);
     applyAbsent();
     hal::can::CanFrame enter;
     for (int j = 0; j < kJoints; ++j) {
@@ -107,14 +142,23 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
     applyAbsent();
   }
 
+  // From now on, every second period this motor's reply is sent after the period's SYNC (lockstep): the program's
+  // read of the period misses it (stale), the next period's answer carries it before the fresh one.
+  void setLateReplies(int motor_id) { replies_.setLateMotor(motor_id); }
+  // Frames sent as they are (bad-frame injection), before the replies.
+  void sendRaw(const hal::can::CanFrame& frame) { transport_.send(frame); }
+
   void sendReplies(bool lockstep) {
+    replies_.hold(replies_.active() && (reply_rounds_++ % 2) == 0);
     motors_->sendReplies();
+    replies_.hold(false);
     if (lockstep) {
       hal::can::CanFrame sync;
       sync.id = hal::can::kLockstepSyncId;
       sync.dlc = 0;
       transport_.send(sync);
     }
+    replies_.releaseHeld();
   }
   motors::EmulatedMotorSet<kJoints>& motors() { return *motors_; }
   [[nodiscard]] std::uint64_t framesTaken() const { return frames_; }
@@ -122,6 +166,8 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
 
  private:
   hal::can::CanTransport& transport_;
+  LateReplyTransport replies_;  // the motors' side of transport_
+  std::uint64_t reply_rounds_ = 0;
   Mapping mapping_;
   motors::EmulatedMotorSettings settings_;
   std::unique_ptr<motors::EmulatedMotorSet<kJoints>> motors_;

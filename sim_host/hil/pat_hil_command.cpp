@@ -24,7 +24,9 @@ constexpr const char* kHilUsage =
     "  --seed <n>                  sensor-noise seed (default 1)\n"
     "  --push-force <N> --push-direction <deg> --push-start <s> --push-duration <s>\n"
     "                              one push on the base, times after `step` (defaults 0, 90, 2.14, 0.02)\n"
-    "  --fault motor:<id>@<s> | imu@<s> | mocap@<s>   silence a motor, the IMU or motion capture at a time\n"
+    "  --fault <what>@<s>          from that time (repeatable): motor:<id> silent, frames:<id> corrupt/short/\n"
+    "                              unknown-id frames, late:<id> replies late every 2nd period, imu silent,\n"
+    "                              imu-checksum, imu-frozen, mocap silent, mocap-nan\n"
     "  --absent-motor <id>         a motor that never answers (pat-firmware must refuse to start)\n"
     "  --out <folder>              write hil.csv (true state per tick) and hil.json\n"
     "  --timeout <s>               how long to wait for pat-firmware (default 20)\n"
@@ -63,16 +65,34 @@ HilFault parseFault(const std::string& text) {
   HilFault f;
   const std::string what = text.substr(0, at);
   f.time = number("--fault", text.substr(at + 1), 0.0, 3600.0);
-  if (what == "imu") {
-    f.kind = HilFaultKind::kStopImu;
-  } else if (what == "mocap") {
-    f.kind = HilFaultKind::kStopMocap;
-  } else if (what.rfind("motor:", 0) == 0) {
-    f.kind = HilFaultKind::kSilenceMotor;
-    f.motor_id = static_cast<int>(integer("--fault", what.substr(6), 1, 255));
-  } else {
-    fail("--fault: unknown fault '" + what + "' (motor:<id>, imu, mocap)");
+  const struct {
+    const char* name;
+    HilFaultKind kind;
+  } plain[] = {{"imu", HilFaultKind::kStopImu},          {"imu-checksum", HilFaultKind::kImuBadChecksum},
+               {"imu-frozen", HilFaultKind::kImuFrozen},
+               {"mocap", HilFaultKind::kStopMocap},      {"mocap-nan", HilFaultKind::kMocapNan}};
+  const struct {
+    const char* prefix;
+    HilFaultKind kind;
+  } per_motor[] = {{"motor:", HilFaultKind::kSilenceMotor},
+                   {"frames:", HilFaultKind::kBadFrames},
+                   {"late:", HilFaultKind::kLateReplies}};
+  for (const auto& p : plain) {
+    if (what == p.name) {
+      f.kind = p.kind;
+      return f;
+    }
   }
+  for (const auto& p : per_motor) {
+    const std::string prefix = p.prefix;
+    if (what.rfind(prefix, 0) == 0) {
+      f.kind = p.kind;
+      f.motor_id = static_cast<int>(integer("--fault", what.substr(prefix.size()), 1, 255));
+      return f;
+    }
+  }
+  fail("--fault: unknown fault '" + what +
+       "' (motor:<id>, frames:<id>, late:<id>, imu, imu-checksum, imu-frozen, mocap, mocap-nan)");
   return f;
 }
 

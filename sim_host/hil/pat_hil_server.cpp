@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -166,6 +167,11 @@ HilResult runHilServer(const HilOptions& o) {
   bool released = false;
   bool imu_on = true;
   bool mocap_on = true;
+  bool mocap_nan = false;
+  int bad_frames_id = 0;
+  HilFaultKind imu_fault = HilFaultKind::kStopImu;  // kStopImu here: none of the IMU packet faults
+  std::array<std::uint8_t, hal::imu::kMipMaxPacketSize> frozen_bytes{};
+  std::size_t frozen_size = 0;
   bool stop_sent = false;
   std::string step_sequence;  // the `step` command's number, until its outcome is known
   std::int64_t since_release = 0;
@@ -231,8 +237,13 @@ HilResult runHilServer(const HilOptions& o) {
               }
             }
             break;
+          case HilFaultKind::kBadFrames: bad_frames_id = o.faults[i].motor_id; break;
+          case HilFaultKind::kLateReplies: actuation.setLateReplies(o.faults[i].motor_id); break;
           case HilFaultKind::kStopImu: imu_on = false; break;
+          case HilFaultKind::kImuBadChecksum: imu_fault = o.faults[i].kind; break;
+          case HilFaultKind::kImuFrozen: imu_fault = o.faults[i].kind; break;
           case HilFaultKind::kStopMocap: mocap_on = false; break;
+          case HilFaultKind::kMocapNan: mocap_nan = true; break;
         }
       }
       if (since_release <= run_ticks) {
@@ -246,11 +257,39 @@ HilResult runHilServer(const HilOptions& o) {
     // Sensors first, replies last: when the program has its replies, this period's samples are on their way.
     const std::int64_t t_ns = static_cast<std::int64_t>(result.ticks) * 2'000'000;
     if (imu_on) {
-      std::array<std::uint8_t, hal::imu::kMipMaxPacketSize> bytes{};
-      const std::size_t n = hal::imu::encodeImuSample(sim->imuSample(), hal::imu::MipImuSettings{}, bytes.data(), bytes.size());
-      if (n > 0) imu.write(bytes.data(), n);
+      if (imu_fault == HilFaultKind::kImuFrozen && frozen_size > 0) {
+        imu.write(frozen_bytes.data(), frozen_size);  // the very bytes of the sample at the fault time
+      } else {
+        const io::ImuSample sample = sim->imuSample();
+        std::array<std::uint8_t, hal::imu::kMipMaxPacketSize> bytes{};
+        const std::size_t n = hal::imu::encodeImuSample(sample, hal::imu::MipImuSettings{}, bytes.data(), bytes.size());
+        if (n > 0 && imu_fault == HilFaultKind::kImuBadChecksum) bytes[n - 1] ^= 0x5A;  // Fletcher checksum's last byte
+        if (n > 0 && imu_fault == HilFaultKind::kImuFrozen) {
+          frozen_bytes = bytes;
+          frozen_size = n;
+        }
+        if (n > 0) imu.write(bytes.data(), n);
+      }
     }
-    if (mocap_on) mocap.send(sim->mocapSample(), t_ns);
+    if (mocap_on) {
+      io::MocapSample sample = sim->mocapSample();
+      if (mocap_nan) sample.position.z() = std::numeric_limits<double>::quiet_NaN();
+      mocap.send(sample, t_ns);
+    }
+    if (bad_frames_id > 0) {
+      // As `pat-sim faults corrupt-frames` does in process: a short frame, garbage and an unknown id.
+      hal::can::CanFrame shorty{};
+      shorty.id = static_cast<std::uint16_t>(bad_frames_id);
+      shorty.dlc = 3;
+      hal::can::CanFrame garbage{};
+      garbage.id = static_cast<std::uint16_t>(bad_frames_id);
+      garbage.dlc = 8;
+      for (std::uint8_t b = 0; b < 8; ++b) garbage.data[b] = static_cast<std::uint8_t>(0xA5 ^ (b * 37));
+      hal::can::CanFrame stranger{};
+      stranger.id = 0x7E;
+      stranger.dlc = 6;
+      for (const auto& f : {shorty, garbage, stranger}) actuation.sendRaw(f);
+    }
     actuation.sendReplies(o.lockstep);
 
     if (released && since_release == run_ticks && !stop_sent) {

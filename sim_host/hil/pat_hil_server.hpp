@@ -24,11 +24,23 @@
 
 namespace rmpwbc::sim {
 
-enum class HilFaultKind : std::uint8_t { kSilenceMotor, kStopImu, kStopMocap };
+// What --fault injects from its time on (the firmware-path rows of the README's fault table):
+enum class HilFaultKind : std::uint8_t {
+  kSilenceMotor,   // motor:<id>        the motor stops answering
+  kBadFrames,      // frames:<id>       every period a 3-byte frame with the motor's id, an 8-byte garbage frame
+                   //                   and a frame from unknown id 0x7E, before the replies
+  kLateReplies,    // late:<id>         every second period the motor's reply comes after the period's answer (SYNC):
+                   //                   the program's read of that tick misses it, the next read finds two
+  kStopImu,        // imu               no more IMU bytes
+  kImuBadChecksum, // imu-checksum      every IMU packet with its checksum broken
+  kImuFrozen,      // imu-frozen        the IMU repeats one packet (identical bytes) every period
+  kStopMocap,      // mocap             no more mocap datagrams
+  kMocapNan,       // mocap-nan         the mocap height is NaN (a well-formed datagram)
+};
 
 struct HilFault {
   HilFaultKind kind = HilFaultKind::kSilenceMotor;
-  int motor_id = 0;     // kSilenceMotor
+  int motor_id = 0;     // kSilenceMotor, kBadFrames, kLateReplies
   double time = 0.0;    // s after the release (controller time)
 };
 

@@ -3,7 +3,8 @@
 # (CAN frames on a UNIX SOCK_SEQPACKET socket, MIP IMU bytes on a pseudo-terminal, mocap UDP), in lockstep.
 #   hil_scenarios.sh <build-dir> <source-dir> <scenario>
 # scenarios: stepping | push-baseline | push-proposed | push-no-avoidance | missing-motor | sigterm |
-#            stale-motor | stale-imu | stale-mocap | config-errors
+#            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
+#            mocap-nan | config-errors
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
 build=$1 src=$2 scenario=$3
@@ -158,6 +159,59 @@ case $scenario in
     grep -q "lifecycle: .*STEP -> DAMPING ($reason" "$work/fw.out" || fail "no STEP -> DAMPING with reason '$reason'"
     grep -q "lifecycle: .*DAMPING -> OFF ($reason" "$work/fw.out" || fail "DAMPING did not end in OFF with the reason kept"
     check "$fault: STEP -> DAMPING -> OFF, reason '$reason' latched"
+    line=$(grep "on the bus after the run" "$work/sim.out")
+    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+    check "damping then one exit-motor-mode frame per motor: $line"
+    ;;
+  bad-frames|late-replies)
+    # Degrading faults on the bus: the firmware keeps stepping (no stop of its own) to the operator's stop, and
+    # its own counters show what it saw.
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    case $scenario in
+      bad-frames) fault=frames:3@1.0 ;;
+      late-replies) fault=late:3@1.0 ;;
+    esac
+    start --duration 3 --fault "$fault"; finish
+    cat "$work/sim.out"
+    grep -q "DAMPING" "$work/fw.out" && fail "$fault: the firmware stopped: $(grep DAMPING "$work/fw.out" | head -1)"
+    grep -q "lifecycle: .*STEP -> STOP (operator: stop)" "$work/fw.out" || fail "no STEP -> STOP by the operator"
+    grep -q "lifecycle: .*STOP -> OFF" "$work/fw.out" || fail "STOP did not end in OFF"
+    check "$fault: kept stepping to the operator's stop, STEP -> STOP -> OFF"
+    count() { sed -n "s/^$1: \([0-9]*\).*/\1/p" "$work/fw.out" | tail -n 1; }
+    if [ "$scenario" = bad-frames ]; then
+      malformed=$(count malformed_frames); unknown=$(count unknown_id_frames)
+      # From 1.0 s to at least the 3.0 s stop: 1000 periods, each with one short frame and two unknown ids.
+      [ "${malformed:-0}" -ge 1000 ] && [ "${unknown:-0}" -ge 2000 ] || fail "counters: malformed $malformed, unknown id $unknown"
+      check "pat-firmware counted them: malformed_frames $malformed, unknown_id_frames $unknown"
+    else
+      stale=$(count stale_joint_reads)
+      [ "${stale:-0}" -ge 400 ] || fail "stale_joint_reads $stale (expected about one per second tick)"
+      check "pat-firmware counted the late ticks: stale_joint_reads $stale"
+    fi
+    line=$(grep "on the bus after the run" "$work/sim.out")
+    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+    check "then damping and one exit-motor-mode frame per motor: $line"
+    ;;
+  imu-checksum|imu-frozen|mocap-nan)
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    case $scenario in
+      imu-checksum) reason="IMU stale" ;;         # every packet rejected: no valid sample
+      imu-frozen) reason="controller safety stop: sensor fault" ;;  # accepted, flagged frozen by the monitor
+      mocap-nan) reason="motion capture stale" ;; # non-finite datagrams rejected
+    esac
+    start --duration 3 --fault "$scenario@1.0"; finish
+    cat "$work/sim.out"
+    grep -q "lifecycle: .*STEP -> DAMPING ($reason" "$work/fw.out" || fail "no STEP -> DAMPING with reason '$reason': $(grep lifecycle: "$work/fw.out" | tail -n 2)"
+    grep -q "lifecycle: .*DAMPING -> OFF ($reason" "$work/fw.out" || fail "DAMPING did not end in OFF with the reason kept"
+    check "$scenario@1.0: STEP -> DAMPING -> OFF, reason '$reason' latched"
+    case $scenario in
+      imu-checksum) rejected=$(sed -n 's/^imu_packets: [0-9]* (rejected \([0-9]*\))/\1/p' "$work/fw.out" | tail -n 1)
+        [ "${rejected:-0}" -ge 1 ] || fail "no IMU packet counted as rejected"
+        check "pat-firmware rejected $rejected IMU packets" ;;
+      mocap-nan) rejected=$(sed -n 's/^mocap_packets: [0-9]* (rejected \([0-9]*\),.*/\1/p' "$work/fw.out" | tail -n 1)
+        [ "${rejected:-0}" -ge 1 ] || fail "no mocap packet counted as rejected"
+        check "pat-firmware rejected $rejected mocap packets" ;;
+    esac
     line=$(grep "on the bus after the run" "$work/sim.out")
     echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
     check "damping then one exit-motor-mode frame per motor: $line"

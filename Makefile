@@ -22,9 +22,11 @@ PACKAGE_MARCH ?= x86-64-v3
 FUZZ_SECONDS ?= 60
 # Sanitizer builds at -O1 (a fraction of -O0's run time, still precise reports).
 SANITIZER_FLAGS := -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g -fno-omit-frame-pointer"
-# ThreadSanitizer runs over the tests that start threads (sweep workers, parallel ODE worlds).
-TSAN_TESTS ?= test_push_sweep test_sim_world
-TSAN_PATTERN ?= PushSweep|Thread|Parallel
+# ThreadSanitizer runs over the tests that start threads: sweep workers and parallel ODE worlds, and pat-firmware's
+# threads: the MPC thread with its lock-free rings in the closed loop (test_mpc_worker), the SPSC ring and the
+# lockstep transport across threads (test_process_transports).
+TSAN_TESTS ?= test_push_sweep test_sim_world test_mpc_worker test_process_transports
+TSAN_PATTERN ?= PushSweep|Thread|Parallel|MpcWorker|SpscRing|LockstepTransport
 
 .PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep sweep hil \
         bench-firmware kernel-test package package-test deploy
@@ -69,7 +71,7 @@ bench: deps
 	@scripts/run-benchmarks.sh $(BENCH_BUILD)
 
 debug-test: deps
-	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
+	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)
 	@cd build-debug && ctest --output-on-failure -j $(JOBS)
 

@@ -6,7 +6,7 @@
 //
 // Where the fault enters: motor and bus faults through the emulated motors and the in-process CAN bus (the same
 // driver code as on the robot); sensor faults through the simulator's sensor hook (what a broken IMU, cable or
-// driver would hand the controller). Used by `pat-sim faults` (the README's table) and its test.
+// driver would hand the controller); the QP failing through the whole-body controller's QP settings. Used by `pat-sim faults` (the README's table) and its test.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +20,7 @@ namespace rmpwbc::sim {
 enum class FaultClass {
   kOneMotorSilent,
   kAllMotorsSilent,
+  kLateReplies,
   kMotorErrorCode,
   kBusOff,
   kCorruptAndForeignFrames,
@@ -31,6 +32,7 @@ enum class FaultClass {
   kNanImuRate,
   kNanMocap,
   kEstimatorDivergence,
+  kQpFailing,
   kJointPositionLimit,
   kJointVelocityLimit,
   kTorqueSaturation,
@@ -42,6 +44,9 @@ struct FaultClassInfo {
   const char* injection;    // what is done to the robot
   bool must_stop;           // the defined reaction is a safety stop (else: keep walking, degraded)
   safety::FaultReason expected_reason;  // the supervisor reason a stop must give (kNone when must_stop is false)
+  // The same fault class injected through the firmware: pat-sim hil against pat-firmware, the ctest of
+  // test/hil/hil_scenarios.sh (label hil) that checks its lifecycle reaction; nullptr when there is none.
+  const char* firmware_test = nullptr;
 };
 
 // Every fault class, in table order.

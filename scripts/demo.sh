@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The README's main command (after `make build`): the default demonstration. Pat steps in place under the full
-# controller, then the paper's Fig. 4 push (125 N toward +y for 20 ms during a right swing) under each strategy;
+# controller (the paper's 0.6 s gait, pat.cfg), then the paper's Fig. 4(b) push (125 N toward +y for 20 ms during a
+# right swing) under each strategy, on the 0.4 s gait (pat-0.4s-gait.cfg): with the paper's gait no force shows
+# Fig. 4(b)'s contrast here (README, "Push-recovery sweep");
 # every run also as an MCAP log (Foxglove, pat-sim view). Then the figures: Fig. 4(b) snapshots and Fig. 4(a) foot
 # paths with the stepping regions (tools/replay/figures.mjs, from the logs), the replay page in headless Chromium
 # at two instants (tools/replay/check_page.mjs), and a small push sweep's polar plots (pat-sim sweep).
@@ -15,8 +17,9 @@ echo "== 1. stepping in place for 10 s (estimated state, HAL motor bus, emulated
 step_rc=$?
 for strategy in baseline no-avoidance proposed; do
   echo
-  echo "== push 125 N, strategy $strategy"
-  "$sim" push --push-force 125 --strategy "$strategy" --duration 6 --out "$out/push-$strategy" \
+  echo "== push 125 N, strategy $strategy (0.4 s gait, sim_host/config/pat-0.4s-gait.cfg)"
+  "$sim" push --config "$src/sim_host/config/pat-0.4s-gait.cfg" --push-start 2.14 --push-force 125 \
+              --strategy "$strategy" --duration 6 --out "$out/push-$strategy" \
               --log "$out/push-$strategy/push.mcap"
 done
 echo

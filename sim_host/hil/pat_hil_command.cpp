@@ -23,7 +23,7 @@ constexpr const char* kHilUsage =
     "  --duration <s>              simulated time after `step` (default 10)\n"
     "  --seed <n>                  sensor-noise seed (default 1)\n"
     "  --push-force <N> --push-direction <deg> --push-start <s> --push-duration <s>\n"
-    "                              one push on the base, times after `step` (defaults 0, 90, 2.14, 0.02)\n"
+    "                              one push on the base, times after `step` (defaults 0, 90, 2.462, 0.02)\n"
     "  --fault <what>@<s>          from that time (repeatable): motor:<id> silent, frames:<id> corrupt/short/\n"
     "                              unknown-id frames, late:<id> replies late every 2nd period, imu silent,\n"
     "                              imu-checksum, imu-frozen, mocap silent, mocap-nan\n"

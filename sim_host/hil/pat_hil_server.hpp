@@ -55,7 +55,7 @@ struct HilOptions {
   std::uint64_t seed = 1;
   double push_force = 0.0;        // N; 0: none
   double push_direction_deg = 90.0;
-  double push_start = 2.14;       // s after the release
+  double push_start = 2.462;      // s after the release (T2 with pat.cfg)
   double push_duration = 0.02;
   std::vector<HilFault> faults;
   std::vector<int> absent_motors;  // motor ids that never answer (the program must refuse to start)

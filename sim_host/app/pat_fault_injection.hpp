@@ -56,7 +56,7 @@ const FaultClassInfo& faultClassByName(const std::string& name);
 
 struct FaultRunOptions {
   std::uint64_t seed = 1;
-  double inject_at = 2.0;    // s, mid-stepping
+  double inject_at = 2.1;    // s, mid-stepping: with pat.cfg in the left swing (2.039-2.285 s), as the rows expect
   double observe_for = 3.0;  // s after the injection: longer than the supervisor's 2 s damping, so "off" is seen
 };
 

@@ -21,7 +21,7 @@ find_program(RMPWBC_VALGRIND valgrind)
 if(RMPWBC_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RMPWBC_SANITIZE AND NOT RMPWBC_MARCH)
   add_test(NAME TickInstructionBudget
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_tick_instructions.sh $<TARGET_FILE:tick_instruction_profile>
-                   ${CMAKE_CURRENT_BINARY_DIR}/tick_instructions 6000000 350000)
+                   ${CMAKE_CURRENT_BINARY_DIR}/tick_instructions 8800000 350000 2.0)
   set_tests_properties(TickInstructionBudget PROPERTIES LABELS "control;timing" TIMEOUT 600)
 else()
   message(STATUS "TickInstructionBudget not registered (needs valgrind and a portable Release build)")

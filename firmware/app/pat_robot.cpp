@@ -40,6 +40,8 @@ PatRobot::PatRobot(RobotConfig config)
       records_(std::make_unique<RecordRing>()),
       commands_(std::make_unique<CommandRing>()),
       service_(config_, *records_, *commands_) {
+  overrun_guard_ = OverrunGuard(OverrunLimits{static_cast<std::uint32_t>(config_.max_missed_deadlines),
+                                              static_cast<std::uint32_t>(config_.max_consecutive_overruns)});
   if (const char* error = controller_->setConfig(controller_config_)) {
     throw std::runtime_error(config_.controller_config + ": " + error);
   }

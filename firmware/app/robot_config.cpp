@@ -128,6 +128,8 @@ RobotConfig parseRobotConfig(const std::string& text, const std::string& origin)
   c.mpc_cpu = r.integer("realtime.mpc_cpu", -1, 1023);
   c.realtime_required = r.boolean("realtime.required");
   c.mpc_thread = r.boolean("realtime.mpc_thread");
+  c.max_missed_deadlines = r.integer("realtime.max_missed_deadlines", 1, 1'000'000);
+  c.max_consecutive_overruns = r.integer("realtime.max_consecutive_overruns", 1, 1'000'000);
   if (c.mpc_priority >= c.control_priority) {
     throw ConfigError(origin + ": realtime.mpc_priority: must be below realtime.control_priority (" +
                       std::to_string(c.control_priority) + "): the MPC must never preempt the control tick");

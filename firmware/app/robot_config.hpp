@@ -52,6 +52,10 @@ struct RobotConfig {
   int mpc_cpu = -1;
   bool realtime_required = false;          // refuse to start without SCHED_FIFO and locked memory
   bool mpc_thread = true;                  // false: the MPC solves inside the control tick (for comparison only)
+  // The deadline check (overrun_guard.hpp): a gap of more than this many skipped periods, or more late ticks in a
+  // row than this, damps the robot.
+  int max_missed_deadlines = 5;
+  int max_consecutive_overruns = 5;
 
   // [loop]
   LoopMode loop_mode = LoopMode::kRealtime;

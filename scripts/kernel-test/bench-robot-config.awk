@@ -14,6 +14,9 @@ BEGIN {
   # bench checks function, not timing, so it gives the stale-motor and stale-IMU detectors more slack.
   bench["can.max_stale_ticks"] = "50"
   bench["imu.stale_ms"] = "100"
+  # ... and the deadline check: under TCG nearly every tick is late, which on the robot would be a fault.
+  bench["realtime.max_missed_deadlines"] = "1000000"
+  bench["realtime.max_consecutive_overruns"] = "1000000"
   bench["controller.config"] = "/bench/data/pat.cfg"   # the controller's tuning, copied next to this file
   section = ""
 }

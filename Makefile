@@ -21,7 +21,7 @@ PACKAGE_MARCH ?= x86-64-v3
 # make fuzz: seconds per libFuzzer target (scripts/fuzz.sh); the issue's acceptance run is FUZZ_SECONDS=600.
 FUZZ_SECONDS ?= 60
 # Sanitizer builds at -O1 (a fraction of -O0's run time, still precise reports).
-SANITIZER_FLAGS := -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g -fno-omit-frame-pointer"
+SANITIZER_FLAGS := -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1 -fno-omit-frame-pointer"
 # ThreadSanitizer runs over the tests that start threads: sweep workers and parallel ODE worlds, and pat-firmware's
 # threads: the MPC thread with its lock-free rings in the closed loop (test_mpc_worker), the SPSC ring and the
 # lockstep transport across threads (test_process_transports).

@@ -226,6 +226,13 @@ std::array<double, kNumPushInstants> pushInstantTimes(const gait::GaitParameters
   return times;
 }
 
+double defaultPushStart(const std::string& config_path) {
+  const control::LocomotionConfig config =
+      control::loadLocomotionConfig(config_path.empty() ? std::string(RMPWBC_DEFAULT_CONFIG) : config_path);
+  return pushInstantTimes(config.gait, LocomotionScenarioOptions{}.step_start, SimulationSettings{}.control_period,
+                          PushSweep{}.cycle_after)[static_cast<std::size_t>(PushInstant::kT2)];
+}
+
 std::string describePushInstant(PushInstant instant, const gait::GaitParameters& gait) {
   const gait::Foot first = gait.first_swing_foot;
   switch (instant) {

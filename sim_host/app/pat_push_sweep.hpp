@@ -67,6 +67,11 @@ void validatePushSweep(const PushSweep& sweep);
 std::array<double, kNumPushInstants> pushInstantTimes(const gait::GaitParameters& gait, double step_command_time,
                                                       double control_period, double earliest);
 
+// The push instant `pat-sim push` uses when no --push-start is given: T2 (the middle of the first swing foot's
+// swing) of the gait in the configuration file (empty: the default configuration), placed as the sweep places it.
+// Throws what reading the configuration throws, or std::invalid_argument for invalid gait parameters.
+double defaultPushStart(const std::string& config_path);
+
 // "double stance, right swing next", "right swing", ... for the configured first swing foot.
 std::string describePushInstant(PushInstant instant, const gait::GaitParameters& gait);
 

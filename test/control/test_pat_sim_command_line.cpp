@@ -51,6 +51,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "the push starts at 5 s, not before the run ends (--duration 3 s)"},
         UsageCase{"push --push-force 100 --push-start 2.99 --duration 3", "the push ends at 3.01 s, after the run ends"},
         UsageCase{"push --push-force 100 --duration 1", "the push starts at 2.462 s, not before the run ends"},
+        // The default push instant is the configuration's T2, not a constant: the 0.4 s gait's first swing of the
+        // cycle starting at 2.1 s is centred 0.01 s dual support + 0.39 s / 2 later.
+        UsageCase{"push --push-force 100 --duration 1 --config " RMPWBC_SOURCE_DIR "/sim_host/config/pat-0.4s-gait.cfg",
+                  "the push starts at 2.205 s, not before the run ends"},
         UsageCase{"push --push-force 0", "--push-force 0 is no push"},
         UsageCase{"push", "--push-force is required"},
         UsageCase{"stand --push-force 20 --duration 2", "the push starts at 3 s, not before the run ends"},

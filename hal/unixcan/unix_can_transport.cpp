@@ -10,6 +10,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include <linux/can/error.h>
+
 #include "hal/socketcan/socketcan_transport.hpp"
 
 namespace rmpwbc::hal::unixcan {
@@ -137,6 +139,18 @@ can::CanStatus UnixCanTransport::send(const can::CanFrame& frame) {
   last_errno_ = written < 0 ? errno : EIO;
   if (last_errno_ == EAGAIN || last_errno_ == EWOULDBLOCK || last_errno_ == ENOBUFS) return can::CanStatus::kTimeout;
   return can::CanStatus::kBusError;  // EPIPE, ECONNRESET: the peer is gone
+}
+
+can::CanStatus UnixCanTransport::sendErrorFrame(std::uint32_t error_classes) {
+  if (fd_ < 0) return can::CanStatus::kBusError;
+  ::can_frame kernel;
+  std::memset(&kernel, 0, sizeof(kernel));
+  kernel.can_id = CAN_ERR_FLAG | (error_classes & CAN_ERR_MASK);
+  kernel.can_dlc = CAN_ERR_DLC;
+  const ssize_t written = ::send(fd_, &kernel, sizeof(kernel), MSG_NOSIGNAL);
+  if (written == static_cast<ssize_t>(sizeof(kernel))) return can::CanStatus::kOk;
+  last_errno_ = written < 0 ? errno : EIO;
+  return can::CanStatus::kBusError;
 }
 
 can::CanStatus UnixCanTransport::receive(can::CanFrame& frame, std::chrono::microseconds timeout) {

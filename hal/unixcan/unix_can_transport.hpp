@@ -39,6 +39,11 @@ class UnixCanTransport final : public can::CanTransport {
 
   can::CanStatus send(const can::CanFrame& frame) override;
   can::CanStatus receive(can::CanFrame& frame, std::chrono::microseconds timeout) override;
+  // Device side (the simulator's end of the bus): a controller error frame, as the kernel hands one to a CAN_RAW
+  // socket that subscribed to error frames (CAN_ERR_FLAG | `error_classes` in the id, CAN_ERR_DLC data bytes,
+  // linux/can/error.h), e.g. CAN_ERR_BUSOFF when the controller goes bus-off. The peer's receive() reports it as
+  // kBusError, as SocketCanTransport does for a fatal error frame.
+  can::CanStatus sendErrorFrame(std::uint32_t error_classes);
 
   [[nodiscard]] std::uint64_t framesSent() const { return sent_; }
   [[nodiscard]] std::uint64_t framesReceived() const { return received_; }

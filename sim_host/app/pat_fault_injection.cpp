@@ -150,16 +150,20 @@ const std::vector<FaultClassInfo>& faultClasses() {
       {FaultClass::kOneMotorSilent, "one-motor-silent", "left hip motor stops answering", true,
        FaultReason::kSensorFault, "Hil.stale-motor"},
       {FaultClass::kAllMotorsSilent, "all-motors-silent", "all six motors stop answering", true,
-       FaultReason::kSensorFault, nullptr},
+       FaultReason::kSensorFault, "Hil.all-motors-silent"},
       {FaultClass::kMotorErrorCode, "motor-error-code",
        "left knee motor sets error code 3; Pat's motors answer with the 6-byte reply, which has no error field, so it "
        "cannot be seen (the 8-byte variant is flagged: MotorBus unit test)",
-       false, FaultReason::kNone, nullptr},
+       false, FaultReason::kNone,
+       "Hil.motor-error-code (the 8-byte reply variant with error code 3: the firmware stops, motor 3 reported error "
+       "code 3)"},
       {FaultClass::kLateReplies, "late-replies",
        "left hip's reply arrives after the driver stopped waiting on every second tick (the next read finds two and "
        "keeps the newest)",
        false, FaultReason::kNone, "Hil.late-replies"},
-      {FaultClass::kBusOff, "bus-off", "CAN bus off (every send and receive fails)", true, FaultReason::kSensorFault, nullptr},
+      {FaultClass::kBusOff, "bus-off", "CAN bus off (every send and receive fails)", true, FaultReason::kSensorFault,
+       "Hil.bus-off (the controller's CAN_ERR_BUSOFF error frame), Hil.can-closed (the interface gone): the firmware "
+       "stops, bus error"},
       {FaultClass::kCorruptAndForeignFrames, "corrupt-frames",
        "every tick a 3-byte frame, an 8-byte garbage frame and a frame from unknown id 0x7E", false,
        FaultReason::kNone, "Hil.bad-frames"},
@@ -168,23 +172,31 @@ const std::vector<FaultClassInfo>& faultClasses() {
        true, FaultReason::kSensorFault, "Hil.imu-checksum"},
       {FaultClass::kImuFrozen, "imu-frozen", "IMU repeats one identical sample", true, FaultReason::kSensorFault, "Hil.imu-frozen"},
       {FaultClass::kMocapLost, "mocap-lost", "motion capture delivers nothing", false, FaultReason::kNone, "Hil.stale-mocap"},
-      {FaultClass::kNanJointVelocity, "nan-joint", "left hip velocity reads NaN", true, FaultReason::kSensorFault, nullptr},
-      {FaultClass::kNanImuRate, "nan-imu", "IMU roll rate reads NaN", true, FaultReason::kSensorFault, nullptr},
+      {FaultClass::kNanJointVelocity, "nan-joint", "left hip velocity reads NaN", true, FaultReason::kSensorFault,
+       "Hil.joint-full-scale (the MIT reply's fixed-point fields cannot carry NaN; the nearest, every field at its "
+       "full-scale code, reads +12.5 rad: joint position limit)"},
+      {FaultClass::kNanImuRate, "nan-imu", "IMU roll rate reads NaN", true, FaultReason::kSensorFault,
+       "Hil.imu-nan (a NaN float in the MIP packet is rejected by the parser: IMU stale)"},
       {FaultClass::kNanMocap, "nan-mocap", "motion-capture height reads NaN", false, FaultReason::kNone, "Hil.mocap-nan"},
       {FaultClass::kEstimatorDivergence, "estimator-divergence",
        "accelerometer x bias of +150 m/s^2: the leg-kinematics update keeps the estimate bounded (below the 3 m/s "
        "divergence limit, which the supervisor unit test trips)",
-       false, FaultReason::kNone, nullptr},
+       false, FaultReason::kNone,
+       "Hil.imu-accel-bias (the same bias in the firmware's IMU packets: no stop there either)"},
       {FaultClass::kQpFailing, "qp-failing",
        "every WBIC QP solve fails (its solver set to reject every Hessian as ill-conditioned); each failing tick "
        "keeps the MPC forces",
-       true, FaultReason::kControllerFault, nullptr},
+       true, FaultReason::kControllerFault,
+       "not injectable from outside: the failure is provoked through the QP solver's settings, which no firmware "
+       "input reaches, and no sensor input is known that makes the QP fail before another check stops the robot"},
       {FaultClass::kJointPositionLimit, "joint-position-limit", "left knee encoder slips by +3 rad", true,
-       FaultReason::kJointPositionLimit, nullptr},
+       FaultReason::kJointPositionLimit, "Hil.encoder-slip"},
       {FaultClass::kJointVelocityLimit, "joint-velocity-limit", "left abduction velocity reads 200 rad/s", true,
-       FaultReason::kJointVelocityLimit, nullptr},
+       FaultReason::kJointVelocityLimit,
+       "not injectable from outside: the fastest velocity an MIT reply can encode (AK60-6 50 rad/s, AK80-9 "
+       "25.64 rad/s, 16.5 rad/s at the knee) is below every joint's limit (1.5 x URDF: 67.5, 33.75, 21.7 rad/s)"},
       {FaultClass::kTorqueSaturation, "torque-saturation", "left hip reports its effort limit continuously", true,
-       FaultReason::kTorqueSaturation, nullptr},
+       FaultReason::kTorqueSaturation, "Hil.torque-limit (the reply's torque at its full-scale code, 18 N m)"},
   };
   return k;
 }
@@ -196,12 +208,24 @@ const FaultClassInfo& faultClassByName(const std::string& name) {
   throw std::invalid_argument("unknown fault class '" + name + "'");
 }
 
-FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
+double leftSwingInjectionTime(const control::LocomotionConfig& config) {
+  const gait::GaitParameters& g = config.gait;
+  const double cycle_start = kFaultRunStepCommandTime + g.weight_shift_duration;
+  // Each foot's swing follows dual support and unload; the first swing foot's in the first half of the cycle.
+  const double left_half = g.first_swing_foot == gait::Foot::kLeft ? 0.0 : 0.5 * g.period;
+  const double second_left_swing = cycle_start + g.period + left_half + g.dual_support_duration + g.unload_duration;
+  return second_left_swing + 0.25 * g.swingDuration();
+}
+
+FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& options) {
   FaultRunResult r;
   for (const FaultClassInfo& i : faultClasses()) {
     if (i.fault == fault) r.info = i;
   }
   const control::LocomotionConfig config = control::loadLocomotionConfig(RMPWBC_DEFAULT_CONFIG);
+  FaultRunOptions o = options;
+  if (o.inject_at <= 0.0) o.inject_at = leftSwingInjectionTime(config);
+  r.inject_at = o.inject_at;
   auto controller = std::make_unique<PatController>();
   if (const char* error = controller->setConfig(config)) throw std::runtime_error(error);
   auto sim = makePatSimulation(standingConfiguration({}), o.seed);
@@ -218,7 +242,7 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
   safety::SensorMonitor<6> monitor;
   safety::SafetyState logged_state = safety::SafetyState::kRunning;
   sim->run(*controller, ticks, [&](const PatSimulation& s, const control::TickRecord&) {
-    if (!commanded && s.time() >= 0.1) {
+    if (!commanded && s.time() >= kFaultRunStepCommandTime) {
       controller->command({gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
       commanded = true;
     }
@@ -258,10 +282,12 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& o) {
 
 std::string formatFaultTable(const std::vector<FaultRunResult>& results, const FaultRunOptions& o) {
   std::string out;
-  char line[1024];
+  char line[2048];
+  const double inject_at = results.empty() ? o.inject_at : results.front().inject_at;
   std::snprintf(line, sizeof line,
-                "Fault injected at %.1f s of stepping in place (seed %llu), observed for %.1f s after it.\n\n",
-                o.inject_at, static_cast<unsigned long long>(o.seed), o.observe_for);
+                "Fault injected at %.3f s of stepping in place (%s; seed %llu), observed for %.1f s after it.\n\n",
+                inject_at, o.inject_at <= 0.0 ? "a quarter into the second left swing of the gait schedule" : "--inject-at",
+                static_cast<unsigned long long>(o.seed), o.observe_for);
   out += line;
   out += "| fault | injection | detected after | reaction (supervisor reason) | end state | fell | motors safe | "
          "in log | as defined | also through the firmware |\n";
@@ -275,7 +301,7 @@ std::string formatFaultTable(const std::vector<FaultRunResult>& results, const F
     }
     char fell[48];
     if (r.fell) {
-      std::snprintf(fell, sizeof fell, "yes, %.2f s after", r.fall_time - o.inject_at);
+      std::snprintf(fell, sizeof fell, "yes, %.2f s after", r.fall_time - r.inject_at);
     } else {
       std::snprintf(fell, sizeof fell, "no");
     }

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/control/locomotion_config.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
 
 namespace rmpwbc::sim {
@@ -45,7 +46,8 @@ struct FaultClassInfo {
   bool must_stop;           // the defined reaction is a safety stop (else: keep walking, degraded)
   safety::FaultReason expected_reason;  // the supervisor reason a stop must give (kNone when must_stop is false)
   // The same fault class injected through the firmware: pat-sim hil against pat-firmware, the ctest of
-  // test/hil/hil_scenarios.sh (label hil) that checks its lifecycle reaction; nullptr when there is none.
+  // test/hil/hil_scenarios.sh (label hil) that checks its lifecycle reaction, with what differs there; or why the
+  // class cannot be injected from outside the firmware.
   const char* firmware_test = nullptr;
 };
 
@@ -54,14 +56,25 @@ const std::vector<FaultClassInfo>& faultClasses();
 // Throws std::invalid_argument for an unknown name.
 const FaultClassInfo& faultClassByName(const std::string& name);
 
+// The step-in-place command's time in every fault run (s).
+inline constexpr double kFaultRunStepCommandTime = 0.1;
+
 struct FaultRunOptions {
   std::uint64_t seed = 1;
-  double inject_at = 2.1;    // s, mid-stepping: with pat.cfg in the left swing (2.039-2.285 s), as the rows expect
+  // s; 0: from the gait schedule (leftSwingInjectionTime): the rows' expected reactions are those of a fault that
+  // starts in the left swing, and which leg is loaded decides what a fault does first.
+  double inject_at = 0.0;
   double observe_for = 3.0;  // s after the injection: longer than the supervisor's 2 s damping, so "off" is seen
 };
 
+// A quarter into the second left swing of the configuration's gait schedule after the step command at
+// kFaultRunStepCommandTime (weight shift, then cycles of dual support, unload, swing, load per foot): 2.10 s with
+// pat.cfg (left swing 2.039-2.285 s).
+double leftSwingInjectionTime(const control::LocomotionConfig& config);
+
 struct FaultRunResult {
   FaultClassInfo info;
+  double inject_at = 0.0;           // s, when the fault started
   bool detected = false;            // the supervisor left kRunning
   double detection_delay = -1.0;    // s from injection to the stop (-1: no stop)
   safety::FaultReason reason = safety::FaultReason::kNone;

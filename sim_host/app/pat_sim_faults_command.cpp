@@ -52,7 +52,10 @@ Command addFaultsCommand(CLI::App& root) {
                 "every class got its defined reaction, 1 otherwise");
   auto o = std::make_shared<FaultsCommandOptions>();
   addSeed(*app, o->run.seed);
-  addReal(*app, "--inject-at", o->run.inject_at, "s of stepping before the fault starts (default 2.1)", 0.5, 60.0);
+  addReal(*app, "--inject-at", o->run.inject_at,
+          "s of stepping before the fault starts (default: a quarter into the second left swing of the gait schedule, "
+          "2.1 s with pat.cfg; the rows' expected reactions are defined for the left swing)",
+          0.5, 60.0);
   addReal(*app, "--observe", o->run.observe_for, "s observed after the fault starts (default 3)", 0.1, 60.0);
   app->add_option("--fault", o->only, "only these fault classes (repeatable; default all)")->type_name("NAME");
   app->add_option("--markdown", o->markdown, "also write the table to this file")->type_name("FILE");

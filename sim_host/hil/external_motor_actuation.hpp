@@ -14,6 +14,7 @@
 #include "hal/can/lockstep_transport.hpp"
 #include "hal/motor/motor_spec.hpp"
 #include "hal/motor/mit_protocol.hpp"
+#include "sim_host/hil/reply_fault_transport.hpp"
 #include "sim_host/motors/emulated_motor_set.hpp"
 #include "sim_host/simulation/joint_actuation.hpp"
 
@@ -67,7 +68,8 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
 
   ExternalMotorActuation(hal::can::CanTransport& device_side, const Mapping& mapping,
                          const motors::EmulatedMotorSettings& settings = {})
-      : transport_(device_side), replies_(device_side), mapping_(mapping), settings_(settings) {
+      : transport_(device_side), reply_faults_(device_side), replies_(reply_faults_), mapping_(mapping),
+        settings_(settings) {
     motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(replies_, mapping_, settings_);
   }
 
@@ -145,6 +147,15 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
   // From now on, every second period this motor's reply is sent after the period's SYNC (lockstep): the program's
   // read of the period misses it (stale), the next period's answer carries it before the fresh one.
   void setLateReplies(int motor_id) { replies_.setLateMotor(motor_id); }
+  // From now on this motor's replies report `fault` (reply_fault_transport.hpp); false if no joint has the id.
+  bool setReplyFault(int motor_id, ReplyFault fault, double slip = 0.0, std::uint8_t error_code = 0) {
+    for (const auto& m : mapping_) {
+      if (m.motor_id != motor_id) continue;
+      reply_faults_.set(m, fault, slip, error_code);
+      return true;
+    }
+    return false;
+  }
   // Frames sent as they are (bad-frame injection), before the replies.
   void sendRaw(const hal::can::CanFrame& frame) { transport_.send(frame); }
 
@@ -166,7 +177,8 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
 
  private:
   hal::can::CanTransport& transport_;
-  LateReplyTransport replies_;  // the motors' side of transport_
+  ReplyFaultTransport reply_faults_;  // rewrites one motor's replies on their way to transport_
+  LateReplyTransport replies_;        // the motors' side of reply_faults_
   std::uint64_t reply_rounds_ = 0;
   Mapping mapping_;
   motors::EmulatedMotorSettings settings_;

@@ -20,13 +20,19 @@ constexpr const char* kHilUsage =
     "  --mocap-port <port>         UDP port on 127.0.0.1 for the mocap packets (default 24601)\n"
     "  --operator <path>           pat-firmware's operator socket (default /tmp/pat-hil/operator.sock)\n"
     "  --hold-time <s>             simulated time in HOLD before `step` (default 1.5)\n"
+    "  --no-step                   never send `step`: the robot stays held in HOLD, the bus is read back from the\n"
+    "                              end of --hold-time and `stop` comes --duration later\n"
     "  --duration <s>              simulated time after `step` (default 10)\n"
     "  --seed <n>                  sensor-noise seed (default 1)\n"
     "  --push-force <N> --push-direction <deg> --push-start <s> --push-duration <s>\n"
     "                              one push on the base, times after `step` (defaults 0, 90, 2.462, 0.02)\n"
-    "  --fault <what>@<s>          from that time (repeatable): motor:<id> silent, frames:<id> corrupt/short/\n"
-    "                              unknown-id frames, late:<id> replies late every 2nd period, imu silent,\n"
-    "                              imu-checksum, imu-frozen, mocap silent, mocap-nan\n"
+    "  --fault <what>@<s>          from that time (repeatable): motor:<id> silent, motors (all) silent,\n"
+    "                              frames:<id> corrupt/short/unknown-id frames, late:<id> replies late every 2nd\n"
+    "                              period, encoder-slip:<id> position +3 rad, full-scale:<id> every reply field at\n"
+    "                              full scale, torque-limit:<id> torque at full scale, error-code:<id> 8-byte reply\n"
+    "                              with error code 3, bus-off (one error frame), can-closed (the CAN end closed),\n"
+    "                              imu silent, imu-checksum, imu-frozen, imu-nan (gyro x), imu-accel-bias\n"
+    "                              (+150 m/s^2 x), mocap silent, mocap-nan\n"
     "  --absent-motor <id>         a motor that never answers (pat-firmware must refuse to start)\n"
     "  --out <folder>              write hil.csv (true state per tick) and hil.json\n"
     "  --timeout <s>               how long to wait for pat-firmware (default 20)\n"
@@ -69,14 +75,21 @@ HilFault parseFault(const std::string& text) {
     const char* name;
     HilFaultKind kind;
   } plain[] = {{"imu", HilFaultKind::kStopImu},          {"imu-checksum", HilFaultKind::kImuBadChecksum},
-               {"imu-frozen", HilFaultKind::kImuFrozen},
-               {"mocap", HilFaultKind::kStopMocap},      {"mocap-nan", HilFaultKind::kMocapNan}};
+               {"imu-frozen", HilFaultKind::kImuFrozen},  {"imu-nan", HilFaultKind::kImuNan},
+               {"imu-accel-bias", HilFaultKind::kImuAccelBias},
+               {"mocap", HilFaultKind::kStopMocap},      {"mocap-nan", HilFaultKind::kMocapNan},
+               {"motors", HilFaultKind::kSilenceAllMotors}, {"bus-off", HilFaultKind::kBusOff},
+               {"can-closed", HilFaultKind::kCanClosed}};
   const struct {
     const char* prefix;
     HilFaultKind kind;
   } per_motor[] = {{"motor:", HilFaultKind::kSilenceMotor},
                    {"frames:", HilFaultKind::kBadFrames},
-                   {"late:", HilFaultKind::kLateReplies}};
+                   {"late:", HilFaultKind::kLateReplies},
+                   {"encoder-slip:", HilFaultKind::kEncoderSlip},
+                   {"full-scale:", HilFaultKind::kFullScale},
+                   {"torque-limit:", HilFaultKind::kTorqueAtLimit},
+                   {"error-code:", HilFaultKind::kErrorCode}};
   for (const auto& p : plain) {
     if (what == p.name) {
       f.kind = p.kind;
@@ -92,7 +105,9 @@ HilFault parseFault(const std::string& text) {
     }
   }
   fail("--fault: unknown fault '" + what +
-       "' (motor:<id>, frames:<id>, late:<id>, imu, imu-checksum, imu-frozen, mocap, mocap-nan)");
+       "' (motor:<id>, motors, frames:<id>, late:<id>, encoder-slip:<id>, full-scale:<id>, torque-limit:<id>, "
+       "error-code:<id>, bus-off, can-closed, imu, imu-checksum, imu-frozen, imu-nan, imu-accel-bias, mocap, "
+       "mocap-nan)");
   return f;
 }
 
@@ -121,6 +136,8 @@ int runHilCommand(int argc, char** argv) {
       o.mocap_port = static_cast<int>(integer(a, value(), 1, 65535));
     } else if (a == "--operator") {
       o.operator_socket = value();
+    } else if (a == "--no-step") {
+      o.step = false;
     } else if (a == "--hold-time") {
       o.hold_time = number(a, value(), 0.0, 600.0);
     } else if (a == "--duration") {

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <linux/can/error.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <termios.h>
@@ -24,6 +25,7 @@
 #include "hal/unixcan/unix_can_transport.hpp"
 #include "sim_host/app/pat_stepping_setup.hpp"
 #include "sim_host/hil/external_motor_actuation.hpp"
+#include "sim_host/hil/imu_packet_faults.hpp"
 #include "sim_host/simulation/run_recorder.hpp"
 
 namespace rmpwbc::sim {
@@ -110,6 +112,14 @@ bool operatorCommand(const std::string& socket, const std::string& command, doub
 }
 
 // Legs hanging below the held body; HOLD ramps them to the stepping posture.
+// The encoder-slip fault's offset (rad at the joint): the in-process row's, far outside any joint's range.
+constexpr double kEncoderSlipRad = 3.0;
+// The error code the error-code fault reports (the in-process row's; e.g. over-temperature on T-motor firmware).
+constexpr std::uint8_t kInjectedErrorCode = 3;
+// The accelerometer bias (m/s^2, body x) of the imu-accel-bias fault: the in-process estimator-divergence row's,
+// inside the sensor's range (20 g) and the parser's and monitor's plausibility limits.
+constexpr double kAccelBias = 150.0;
+
 Pat::ConfigVector heldConfiguration() {
   Pat::ConfigVector q;
   q << 0, 0, 0.75, 0, 0, 0, 1, 0.0, -0.2, 0.5, 0.0, -0.2, 0.5;
@@ -168,6 +178,10 @@ HilResult runHilServer(const HilOptions& o) {
   bool imu_on = true;
   bool mocap_on = true;
   bool mocap_nan = false;
+  bool imu_accel_bias = false;
+  bool bus_off_now = false;   // the error frame goes ahead of this period's replies
+  bool close_can = false;     // the CAN end is closed instead of answering this period
+  bool watching_hold = false; // --no-step: the bus is read back from the end of the hold time
   int bad_frames_id = 0;
   HilFaultKind imu_fault = HilFaultKind::kStopImu;  // kStopImu here: none of the IMU packet faults
   std::array<std::uint8_t, hal::imu::kMipMaxPacketSize> frozen_bytes{};
@@ -206,7 +220,13 @@ HilResult runHilServer(const HilOptions& o) {
       // From now on a stop of the program's own (a fault, a signal) is read back from the bus.
       actuation.watch();
     }
-    if (!released && static_cast<std::int64_t>(result.ticks) > hold_ticks) {
+    if (!o.step && static_cast<std::int64_t>(result.ticks) > hold_ticks) {
+      // --no-step: the operator leaves the robot held; whatever the program does from here is read back.
+      if (!watching_hold) actuation.watch();
+      watching_hold = true;
+      sim->advance();
+      ++since_release;
+    } else if (!released && static_cast<std::int64_t>(result.ticks) > hold_ticks) {
       // The operator sets the robot down and commands `step`: from here the run is an in-process run's.
       if (!operatorCommand(o.operator_socket, "step", 2.0, reply)) {
         result.error = "pat-firmware did not take `step` (" + reply + ")";
@@ -225,7 +245,7 @@ HilResult runHilServer(const HilOptions& o) {
       if (released) ++since_release;
     }
     if (released) {
-      const double t = sim->time();
+      const double t = sim->time();  // after the release: controller time
       for (std::size_t i = 0; i < o.faults.size(); ++i) {
         if (fault_done[i] || t < o.faults[i].time) continue;
         fault_done[i] = true;
@@ -237,6 +257,9 @@ HilResult runHilServer(const HilOptions& o) {
               }
             }
             break;
+          case HilFaultKind::kSilenceAllMotors:
+            for (int j = 0; j < 6; ++j) actuation.motors().motor(j).setResponding(false);
+            break;
           case HilFaultKind::kBadFrames: bad_frames_id = o.faults[i].motor_id; break;
           case HilFaultKind::kLateReplies: actuation.setLateReplies(o.faults[i].motor_id); break;
           case HilFaultKind::kStopImu: imu_on = false; break;
@@ -244,6 +267,20 @@ HilResult runHilServer(const HilOptions& o) {
           case HilFaultKind::kImuFrozen: imu_fault = o.faults[i].kind; break;
           case HilFaultKind::kStopMocap: mocap_on = false; break;
           case HilFaultKind::kMocapNan: mocap_nan = true; break;
+          case HilFaultKind::kImuNan: imu_fault = o.faults[i].kind; break;
+          case HilFaultKind::kImuAccelBias: imu_accel_bias = true; break;
+          case HilFaultKind::kEncoderSlip:
+            actuation.setReplyFault(o.faults[i].motor_id, ReplyFault::kEncoderSlip, kEncoderSlipRad);
+            break;
+          case HilFaultKind::kFullScale: actuation.setReplyFault(o.faults[i].motor_id, ReplyFault::kFullScale); break;
+          case HilFaultKind::kTorqueAtLimit:
+            actuation.setReplyFault(o.faults[i].motor_id, ReplyFault::kTorqueAtLimit);
+            break;
+          case HilFaultKind::kErrorCode:
+            actuation.setReplyFault(o.faults[i].motor_id, ReplyFault::kErrorCode, 0.0, kInjectedErrorCode);
+            break;
+          case HilFaultKind::kBusOff: bus_off_now = true; break;
+          case HilFaultKind::kCanClosed: close_can = true; break;
         }
       }
       if (since_release <= run_ticks) {
@@ -260,10 +297,12 @@ HilResult runHilServer(const HilOptions& o) {
       if (imu_fault == HilFaultKind::kImuFrozen && frozen_size > 0) {
         imu.write(frozen_bytes.data(), frozen_size);  // the very bytes of the sample at the fault time
       } else {
-        const io::ImuSample sample = sim->imuSample();
+        io::ImuSample sample = sim->imuSample();
+        if (imu_accel_bias) sample.linear_acceleration.x() += kAccelBias;
         std::array<std::uint8_t, hal::imu::kMipMaxPacketSize> bytes{};
         const std::size_t n = hal::imu::encodeImuSample(sample, hal::imu::MipImuSettings{}, bytes.data(), bytes.size());
-        if (n > 0 && imu_fault == HilFaultKind::kImuBadChecksum) bytes[n - 1] ^= 0x5A;  // Fletcher checksum's last byte
+        if (n > 0 && imu_fault == HilFaultKind::kImuBadChecksum) breakImuChecksum(bytes.data(), n);
+        if (n > 0 && imu_fault == HilFaultKind::kImuNan) putNanInImuGyroX(bytes.data(), n);
         if (n > 0 && imu_fault == HilFaultKind::kImuFrozen) {
           frozen_bytes = bytes;
           frozen_size = n;
@@ -290,11 +329,25 @@ HilResult runHilServer(const HilOptions& o) {
       stranger.dlc = 6;
       for (const auto& f : {shorty, garbage, stranger}) actuation.sendRaw(f);
     }
+    if (close_can) {
+      // The interface is gone: the program's pending receive and its next send fail; nothing more can be served.
+      can.close();
+      result.error = "the CAN socket was closed (fault can-closed)";
+      break;
+    }
+    if (bus_off_now) {
+      // The controller reports bus-off to every socket subscribed to error frames; it is restarted before the next
+      // frame (automatic restart), so the replies that follow reach the program.
+      can.sendErrorFrame(CAN_ERR_BUSOFF);
+      bus_off_now = false;
+    }
     actuation.sendReplies(o.lockstep);
 
-    if (released && since_release == run_ticks && !stop_sent) {
+    if ((released || watching_hold) && since_release == run_ticks && !stop_sent) {
       app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);
-      if (result.final_status.find("state: STEP") != std::string::npos) actuation.watch();  // the operator's stop
+      const bool commanding = result.final_status.find("state: STEP") != std::string::npos ||
+                              result.final_status.find("state: HOLD") != std::string::npos;
+      if (commanding) actuation.watch();  // the operator's stop
       operatorCommand(o.operator_socket, "stop", 2.0, reply);
       stop_sent = true;
       result.completed = true;

@@ -27,6 +27,7 @@ namespace rmpwbc::sim {
 // What --fault injects from its time on (the firmware-path rows of the README's fault table):
 enum class HilFaultKind : std::uint8_t {
   kSilenceMotor,   // motor:<id>        the motor stops answering
+  kSilenceAllMotors,  // motors         every motor stops answering
   kBadFrames,      // frames:<id>       every period a 3-byte frame with the motor's id, an 8-byte garbage frame
                    //                   and a frame from unknown id 0x7E, before the replies
   kLateReplies,    // late:<id>         every second period the motor's reply comes after the period's answer (SYNC):
@@ -36,6 +37,17 @@ enum class HilFaultKind : std::uint8_t {
   kImuFrozen,      // imu-frozen        the IMU repeats one packet (identical bytes) every period
   kStopMocap,      // mocap             no more mocap datagrams
   kMocapNan,       // mocap-nan         the mocap height is NaN (a well-formed datagram)
+  kImuNan,         // imu-nan           the gyroscope's x field is NaN in every packet (checksum correct)
+  kImuAccelBias,   // imu-accel-bias    +150 m/s^2 on the body x acceleration (within the sensor's range)
+  kEncoderSlip,    // encoder-slip:<id> the motor's position reads +3 rad (joint side) off
+  kFullScale,      // full-scale:<id>   the motor's replies carry full-scale codes in every field (no NaN exists
+                   //                   in the MIT reply; this is what a reading beyond range looks like)
+  kTorqueAtLimit,  // torque-limit:<id> the motor's replies report its torque limit (full-scale code)
+  kErrorCode,      // error-code:<id>   the motor answers with the 8-byte reply variant and error code 3
+  kBusOff,         // bus-off           the bus controller goes bus-off: one error frame (CAN_ERR_BUSOFF) ahead of
+                   //                   the period's replies, then it restarts at once (restart-ms)
+  kCanClosed,      // can-closed        the simulator closes its end of the CAN socket (the interface is gone) and
+                   //                   ends the run
 };
 
 struct HilFault {
@@ -51,6 +63,8 @@ struct HilOptions {
   int mocap_port = 24601;
   std::string operator_socket = "/tmp/pat-hil/operator.sock";
   double hold_time = 1.5;         // s of HOLD (simulated) before `step`; the program refuses it before its ramp ends
+  bool step = true;               // false (--no-step): the robot stays held in HOLD; the bus is read back and the
+                                  // run's duration counted from the end of hold_time on
   double duration = 10.0;         // s after the release
   std::uint64_t seed = 1;
   double push_force = 0.0;        // N; 0: none

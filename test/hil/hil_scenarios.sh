@@ -4,7 +4,8 @@
 #   hil_scenarios.sh <build-dir> <source-dir> <scenario>
 # scenarios: stepping | push-baseline | push-proposed | push-no-avoidance | missing-motor | sigterm |
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
-#            mocap-nan | config-errors | mcap-log
+#            mocap-nan | config-errors | mcap-log | all-motors-silent | motor-error-code | bus-off | can-closed |
+#            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
 build=$1 src=$2 scenario=$3
@@ -48,6 +49,34 @@ finish() {  # waits for pat-sim, stops pat-firmware with SIGTERM; sets sim_rc, f
   wait "$sim_pid"; sim_rc=$?
   kill -TERM "$fw_pid" 2>/dev/null; wait "$fw_pid"; fw_rc=$?; fw_pid=""
 }
+# A stop of the firmware's own: STEP -> DAMPING with the reason, DAMPING -> OFF with it latched, and the same in the
+# firmware's tick log (log.path): the row of the transition's tick is in DAMPING.
+check_stop() {  # $1: the reason's beginning
+  local line tick state
+  line=$(grep -m 1 "lifecycle: .*STEP -> DAMPING ($1" "$work/fw.out") ||
+    fail "no STEP -> DAMPING with reason '$1': $(grep lifecycle: "$work/fw.out" | tail -n 2)"
+  grep -q "lifecycle: .*DAMPING -> OFF ($1" "$work/fw.out" || fail "DAMPING did not end in OFF with the reason '$1' kept"
+  tick=$(echo "$line" | sed -n 's/^lifecycle: tick \([0-9]*\):.*/\1/p')
+  state=$(awk -F, -v t="$tick" '$1 == t { print $3 }' "$work/pat-firmware.csv")
+  [ "$state" = DAMPING ] || fail "the firmware's tick log has state '$state' at the fault's tick $tick (expected DAMPING)"
+  check "STEP -> DAMPING -> OFF at tick $tick, reason '$1' latched; the tick log has DAMPING from that tick"
+}
+# What the firmware put on the bus after its stop, as the simulator read it back.
+check_bus_damped() {  # damping, then one exit-motor-mode frame per motor and nothing after
+  local line damping
+  line=$(grep "on the bus after the run" "$work/sim.out")
+  damping=$(echo "$line" | sed -n 's/.*damping commands \([0-9]*\),.*/\1/p')
+  [ "${damping:-0}" -ge 6 ] || fail "no damping commands on the bus: $line"
+  echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+  check "damping ($damping commands) then one exit-motor-mode frame per motor, nothing after"
+}
+# The tick of the firmware's STEP entry plus the simulated seconds of the fault time.
+fault_tick() {  # $1: fault time (s after the release)
+  local step
+  step=$(sed -n 's/^lifecycle: tick \([0-9]*\): HOLD -> STEP.*/\1/p' "$work/fw.out")
+  echo $(( step + $(awk -v t="$1" 'BEGIN { printf "%d", t / 0.002 + 0.5 }') ))
+}
+
 # Compares the true-state columns (q_*) of two run tables row by row, bit for bit (as printed, %.17g).
 same_trajectory() {  # in-process.csv hil.csv -> prints rows compared; fails on the first difference
   awk -F, 'FNR == 1 { for (i = 1; i <= NF; ++i) col[FILENAME, $i] = i; if (FILENAME == ARGV[1]) { n = NF; for (i = 1; i <= NF; ++i) name[i] = $i }; next }
@@ -228,6 +257,135 @@ case $scenario in
     line=$(grep "on the bus after the run" "$work/sim.out")
     echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
     check "damping then one exit-motor-mode frame per motor: $line"
+    ;;
+  all-motors-silent|motor-error-code|bus-off|joint-full-scale|imu-nan|encoder-slip|torque-limit)
+    # Faults the firmware must stop for, injected at 1.5 s: in the left swing of the shipped gait (1.439-1.685 s),
+    # the phase the in-process table's rows are injected in.
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    case $scenario in
+      all-motors-silent) fault=motors; reason="motor 1 (left_abduction) stopped answering" ;;  # the first joint
+      motor-error-code) fault=error-code:3; reason="motor 3 (left_knee) reported error code 3" ;;
+      bus-off) fault=bus-off; reason="bus error" ;;
+      joint-full-scale) fault=full-scale:2; reason="controller safety stop: joint position limit" ;;
+      imu-nan) fault=imu-nan; reason="IMU stale" ;;  # the parser rejects the packet: no valid sample
+      encoder-slip) fault=encoder-slip:3; reason="controller safety stop: joint position limit" ;;
+      torque-limit) fault=torque-limit:2; reason="controller safety stop: sustained torque saturation" ;;
+    esac
+    start --duration 3 --fault "$fault@1.5"; finish
+    cat "$work/sim.out"
+    check_stop "$reason"
+    count() { sed -n "s/^$1: \([0-9]*\).*/\1/p" "$work/fw.out" | tail -n 1; }
+    case $scenario in
+      bus-off)
+        # The firmware does not damp on a failed bus (it cannot command): it sends its best-effort off sequence
+        # (zero torque, exit motor mode) to every motor at once and goes OFF.
+        errors=$(count transport_errors)
+        [ "${errors:-0}" -ge 1 ] || fail "no transport error counted"
+        line=$(grep "on the bus after the run" "$work/sim.out")
+        echo "$line" | grep -q "damping commands 0, zero-torque 6, other 0; exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" ||
+          fail "not zero torque then one exit-motor-mode frame per motor: $line"
+        check "transport_errors $errors; then zero torque and one exit-motor-mode frame per motor, nothing after: $line" ;;
+      *) check_bus_damped ;;
+    esac
+    case $scenario in
+      joint-full-scale)
+        # Column q1 (left hip) of the tick log: the full-scale position code decodes to +12.5 rad.
+        q=$(awk -F, 'NR > 2 && $3 == "DAMPING" { print $9; exit }' "$work/pat-firmware.csv")
+        [ "$q" = 12.5 ] || fail "the tick log's left hip position at the stop is '$q' (expected 12.5)"
+        check "the firmware decoded the full-scale reply as left hip q = $q rad (URDF limit 1.8 rad)" ;;
+      encoder-slip)
+        q=$(awk -F, 'NR > 2 && $3 == "DAMPING" { print $10; exit }' "$work/pat-firmware.csv")
+        awk -v q="$q" 'BEGIN { exit !(q > 2.65) }' || fail "the tick log's left knee position at the stop is '$q'"
+        check "the firmware read the slipped left knee at q = $q rad (URDF limit 2.6 + 0.05 rad)" ;;
+      torque-limit)
+        # Sustained: the supervisor tolerates 100 saturated ticks (0.2 s), so the stop comes 101 ticks after it.
+        stop=$(sed -n 's/^lifecycle: tick \([0-9]*\): STEP -> DAMPING.*/\1/p' "$work/fw.out")
+        delay=$(( stop - $(fault_tick 1.5) ))
+        [ "$delay" -ge 99 ] && [ "$delay" -le 104 ] || fail "stopped $delay ticks after the fault (expected 101 +- 2)"
+        check "stopped $delay ticks (2 ms each) after the torque reached its limit: after the 0.2 s tolerance" ;;
+      imu-nan)
+        rejected=$(sed -n 's/^imu_packets: [0-9]* (rejected \([0-9]*\))/\1/p' "$work/fw.out" | tail -n 1)
+        [ "${rejected:-0}" -ge 5 ] || fail "IMU packets rejected: ${rejected:-none}"
+        check "pat-firmware rejected $rejected IMU packets (NaN gyro x, checksum correct)" ;;
+    esac
+    ;;
+  can-closed)
+    # The interface is gone (for SocketCAN: ip link set can0 down gives ENETDOWN; here the peer's socket closes):
+    # the firmware's receive fails, it cannot command anything any more and goes OFF with the reason latched.
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    start --duration 3 --fault can-closed@1.5
+    wait "$sim_pid"
+    cat "$work/sim.out"
+    grep -q "error: the CAN socket was closed" "$work/sim.out" || fail "pat-sim hil did not close its CAN end"
+    for _ in $(seq 100); do grep -q "DAMPING -> OFF" "$work/fw.out" && break; sleep 0.05; done
+    status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
+    kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
+    check_stop "bus error"
+    echo "$status" | grep -q "^state: OFF" || fail "pat-ctl status after the loss: $(echo "$status" | head -n 2)"
+    errors=$(echo "$status" | sed -n 's/^transport_errors: \([0-9]*\)/\1/p')
+    [ "${errors:-0}" -ge 1 ] || fail "no transport error counted: $status"
+    check "pat-ctl status: state OFF, transport_errors $errors"
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
+    check "pat-firmware still answered its operator and exited 0 on SIGTERM"
+    ;;
+  imu-accel-bias)
+    # Estimator divergence from outside: the only estimator input a sensor can push is the IMU's; a bias inside
+    # every plausibility limit is absorbed by the leg-kinematics update (as in process): no stop.
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    start --duration 3 --fault imu-accel-bias@1.5; finish
+    cat "$work/sim.out"
+    grep -q "DAMPING" "$work/fw.out" && fail "the firmware stopped: $(grep DAMPING "$work/fw.out" | head -1)"
+    grep -q "lifecycle: .*STEP -> STOP (operator: stop)" "$work/fw.out" || fail "no STEP -> STOP by the operator"
+    check "kept stepping to the operator's stop, STEP -> STOP -> OFF"
+    # Column acc_x of the tick log after the fault: the bias reached the firmware through the IMU packets.
+    col=$(awk -F, 'NR == 2 { for (i = 1; i <= NF; ++i) if ($i == "acc_x") print i }' "$work/pat-firmware.csv")
+    from=$(fault_tick 1.6)
+    biased=$(awk -F, -v c="$col" -v t="$from" 'NR > 2 && $1 >= t && $3 == "STEP" { n++; if ($c > 100) b++ } END { printf "%d/%d", b, n }' "$work/pat-firmware.csv")
+    [ "${biased%/*}" -ge 100 ] && [ "${biased%/*}" = "${biased#*/}" ] || fail "biased acc_x in STEP ticks after 1.6 s: $biased"
+    est=$(awk -F, 'NR == 2 { for (i = 1; i <= NF; ++i) if ($i == "est_vx") c = i } NR > 2 && $3 == "STEP" { v = $c < 0 ? -$c : $c; if (v > m) m = v } END { print m + 0 }' "$work/pat-firmware.csv")
+    awk -v v="$est" 'BEGIN { exit !(v < 3.0) }' || fail "estimated base speed reached $est m/s"
+    check "every STEP tick after the fault read acc_x > 100 m/s^2 ($biased); estimated |vx| stayed at most $est m/s (< 3)"
+    ;;
+  overrun)
+    # The kernel stops the real-time process (SIGSTOP) for 0.3 s while it holds the robot stiff: the fault the
+    # overrun guard exists for. Real-time mode (no lockstep: the firmware runs on its own clock); the limits are
+    # relaxed so that this shared machine's ordinary hiccups do not trip it while a 0.3 s stop always does: 50
+    # missed deadlines (0.1 s), consecutive overruns unlimited, 50 stale ticks (0.1 s) for the motors.
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    sed -i -e "s/^mode = lockstep.*/mode = realtime/" -e "s/^reply_timeout_us = .*/reply_timeout_us = 500/" \
+           -e "s/^max_stale_ticks = .*/max_stale_ticks = 50/" -e "s/^max_missed_deadlines = .*/max_missed_deadlines = 50/" \
+           -e "s/^max_consecutive_overruns = .*/max_consecutive_overruns = 1000000/" "$work/robot.cfg"
+    grep -q "^max_missed_deadlines = 50$" "$work/robot.cfg" && grep -q "^mode = realtime$" "$work/robot.cfg" ||
+      fail "could not relax the robot configuration"
+    start --mode realtime --no-step --hold-time 1.0 --duration 5
+    for _ in $(seq 600); do grep -q "ENABLE -> HOLD" "$work/fw.out" && break; sleep 0.05; done
+    grep -q "ENABLE -> HOLD" "$work/fw.out" || fail "never reached HOLD"
+    sleep 1.5  # the hold ramp (1 s) is over and the simulator reads the bus back
+    grep -q "DAMPING" "$work/fw.out" && fail "stopped before the fault: $(grep DAMPING "$work/fw.out")"
+    kill -STOP "$fw_pid"; sleep 0.3; kill -CONT "$fw_pid"
+    wait "$sim_pid"
+    cat "$work/sim.out"
+    status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
+    kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
+    line=$(grep -m 1 "lifecycle: .*HOLD -> DAMPING (tick overran its deadline: " "$work/fw.out") ||
+      fail "no HOLD -> DAMPING for the overrun: $(grep lifecycle: "$work/fw.out" | tail -n 2)"
+    missed=$(echo "$line" | sed -n 's/.*: \([0-9]*\) deadlines (\([0-9]*\) ms) missed, more than 50)$/\1/p')
+    ms=$(echo "$line" | sed -n 's/.*: \([0-9]*\) deadlines (\([0-9]*\) ms) missed, more than 50)$/\2/p')
+    # 0.3 s are 150 periods; the stop is at least that long, and not much longer on a machine that runs the shell.
+    [ "${missed:-0}" -ge 145 ] && [ "${missed:-0}" -le 1000 ] && [ "$ms" -eq $(( missed * 2 )) ] ||
+      fail "missed deadlines '$missed' ($ms ms): expected at least 145 for a 0.3 s stop: $line"
+    grep -q "lifecycle: .*DAMPING -> OFF (tick overran its deadline: $missed deadlines" "$work/fw.out" ||
+      fail "DAMPING did not end in OFF with the reason kept"
+    check "SIGSTOP 0.3 s in HOLD: HOLD -> DAMPING (tick overran its deadline: $missed deadlines ($ms ms) missed, more than 50) -> OFF"
+    overruns=$(echo "$status" | sed -n 's/^overruns: \([0-9]*\)/\1/p')
+    [ "${overruns:-0}" -ge 1 ] || fail "pat-ctl status shows no overrun: $status"
+    check "pat-ctl status: overruns $overruns"
+    line=$(grep "on the bus after the run" "$work/sim.out")
+    damping=$(echo "$line" | sed -n 's/.*damping commands \([0-9]*\),.*/\1/p')
+    [ "${damping:-0}" -ge 400 ] || fail "too few damping commands on the bus ($damping; expected about 1 s x 500 Hz x 6 motors)"
+    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+    check "read back from the bus: $damping damping commands, then one exit-motor-mode frame per motor and nothing after"
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
     ;;
   config-errors)
     base=$src/firmware/app/config/pat-robot-hil.cfg

@@ -50,16 +50,17 @@ finish() {  # waits for pat-sim, stops pat-firmware with SIGTERM; sets sim_rc, f
   kill -TERM "$fw_pid" 2>/dev/null; wait "$fw_pid"; fw_rc=$?; fw_pid=""
 }
 # A stop of the firmware's own: STEP -> DAMPING with the reason, DAMPING -> OFF with it latched, and the same in the
-# firmware's tick log (log.path): the row of the transition's tick is in DAMPING.
-check_stop() {  # $1: the reason's beginning
-  local line tick state
+# firmware's tick log (log.path): the row of the transition's tick is in DAMPING (or already OFF, when the firmware
+# had nothing to damp with and went on within the tick).
+check_stop() {  # $1: the reason's beginning; $2: the tick log's state at that tick (default DAMPING)
+  local line tick state expected=${2:-DAMPING}
   line=$(grep -m 1 "lifecycle: .*STEP -> DAMPING ($1" "$work/fw.out") ||
     fail "no STEP -> DAMPING with reason '$1': $(grep lifecycle: "$work/fw.out" | tail -n 2)"
   grep -q "lifecycle: .*DAMPING -> OFF ($1" "$work/fw.out" || fail "DAMPING did not end in OFF with the reason '$1' kept"
   tick=$(echo "$line" | sed -n 's/^lifecycle: tick \([0-9]*\):.*/\1/p')
   state=$(awk -F, -v t="$tick" '$1 == t { print $3 }' "$work/pat-firmware.csv")
-  [ "$state" = DAMPING ] || fail "the firmware's tick log has state '$state' at the fault's tick $tick (expected DAMPING)"
-  check "STEP -> DAMPING -> OFF at tick $tick, reason '$1' latched; the tick log has DAMPING from that tick"
+  [ "$state" = "$expected" ] || fail "the firmware's tick log has state '$state' at the fault's tick $tick (expected $expected)"
+  check "STEP -> DAMPING -> OFF at tick $tick, reason '$1' latched; the tick log has $expected from that tick"
 }
 # What the firmware put on the bus after its stop, as the simulator read it back.
 check_bus_damped() {  # damping, then one exit-motor-mode frame per motor and nothing after
@@ -273,7 +274,7 @@ case $scenario in
     esac
     start --duration 3 --fault "$fault@1.5"; finish
     cat "$work/sim.out"
-    check_stop "$reason"
+    if [ "$scenario" = bus-off ]; then check_stop "$reason" OFF; else check_stop "$reason"; fi
     count() { sed -n "s/^$1: \([0-9]*\).*/\1/p" "$work/fw.out" | tail -n 1; }
     case $scenario in
       bus-off)
@@ -281,10 +282,14 @@ case $scenario in
         # (zero torque, exit motor mode) to every motor at once and goes OFF.
         errors=$(count transport_errors)
         [ "${errors:-0}" -ge 1 ] || fail "no transport error counted"
+        # fault_flags (column 4) of the last tick log row: kFaultBusError (0x40) from the error frame.
+        flags=$(awk -F, 'NR > 2 { f = $4 } END { print f + 0 }' "$work/pat-firmware.csv")
+        [ $(( flags & 64 )) -ne 0 ] || fail "the tick log's fault_flags $flags lack the bus error bit 0x40"
         line=$(grep "on the bus after the run" "$work/sim.out")
-        echo "$line" | grep -q "damping commands 0, zero-torque 6, other 0; exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" ||
+        # (the count starts at `step`: "other" holds the stepping commands before the fault)
+        echo "$line" | grep -q "damping commands 0, zero-torque 6, other [0-9]*; exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" ||
           fail "not zero torque then one exit-motor-mode frame per motor: $line"
-        check "transport_errors $errors; then zero torque and one exit-motor-mode frame per motor, nothing after: $line" ;;
+        check "transport_errors $errors, tick log fault_flags $flags (bus error); then zero torque and one exit-motor-mode frame per motor, nothing after" ;;
       *) check_bus_damped ;;
     esac
     case $scenario in
@@ -320,7 +325,7 @@ case $scenario in
     for _ in $(seq 100); do grep -q "DAMPING -> OFF" "$work/fw.out" && break; sleep 0.05; done
     status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
     kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
-    check_stop "bus error"
+    check_stop "bus error" OFF
     echo "$status" | grep -q "^state: OFF" || fail "pat-ctl status after the loss: $(echo "$status" | head -n 2)"
     errors=$(echo "$status" | sed -n 's/^transport_errors: \([0-9]*\)/\1/p')
     [ "${errors:-0}" -ge 1 ] || fail "no transport error counted: $status"

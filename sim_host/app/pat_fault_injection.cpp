@@ -223,15 +223,16 @@ FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& options
     if (i.fault == fault) r.info = i;
   }
   const control::LocomotionConfig config = control::loadLocomotionConfig(RMPWBC_DEFAULT_CONFIG);
-  FaultRunOptions o = options;
-  if (o.inject_at <= 0.0) o.inject_at = leftSwingInjectionTime(config);
-  r.inject_at = o.inject_at;
   auto controller = std::make_unique<PatController>();
   if (const char* error = controller->setConfig(config)) throw std::runtime_error(error);
-  auto sim = makePatSimulation(standingConfiguration({}), o.seed);
+  auto sim = makePatSimulation(standingConfiguration({}), options.seed);
   auto* act = dynamic_cast<MitBusActuation<6>*>(&sim->actuation());
   if (act == nullptr) throw std::logic_error("fault injection needs the MIT-CAN actuation path");
   const double dt = sim->settings().control_period;
+  FaultRunOptions o = options;
+  // On a tick: the detection delays then count from the first tick that sees the fault.
+  if (o.inject_at <= 0.0) o.inject_at = dt * std::ceil(leftSwingInjectionTime(config) / dt - 1e-9);
+  r.inject_at = o.inject_at;
   const auto inject_ns = static_cast<std::int64_t>(std::llround(o.inject_at * 1e9));
   SensorFault sensor_fault(fault, inject_ns);
   if (isSensorFault(fault)) sim->setSensorFaultHook(&sensor_fault);

@@ -61,8 +61,11 @@ inline constexpr double kFaultRunStepCommandTime = 0.1;
 
 struct FaultRunOptions {
   std::uint64_t seed = 1;
-  // s; 0: from the gait schedule (leftSwingInjectionTime): the rows' expected reactions are those of a fault that
-  // starts in the left swing, and which leg is loaded decides what a fault does first.
+  // s; 0: from the gait schedule (leftSwingInjectionTime, rounded up to a control tick). The rows' expected
+  // reactions are those of a fault that starts in the left swing: which leg is loaded decides what a fault does
+  // first. With the left foot loaded (right swing or dual support, e.g. 1.8 or 2.31 s) the slipped left knee
+  // encoder first lifts the estimated stance foot (stance foot lifted) and the 200 rad/s abduction velocity first
+  // shows in the leg-kinematics velocity (estimator divergence): stops too, under another reason.
   double inject_at = 0.0;
   double observe_for = 3.0;  // s after the injection: longer than the supervisor's 2 s damping, so "off" is seen
 };

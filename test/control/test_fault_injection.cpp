@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "firmware/control/locomotion_config_file.hpp"
+#include "firmware/gait/gait_scheduler.hpp"
 #include "firmware/io/sensor_frame.hpp"
 #include "sim_host/app/pat_fault_injection.hpp"
 
@@ -16,7 +18,7 @@ class FaultInjection : public ::testing::TestWithParam<FaultClassInfo> {};
 
 TEST_P(FaultInjection, GetsItsDefinedReaction) {
   const FaultClassInfo info = GetParam();
-  FaultRunOptions o;  // seed 1, fault at 2 s, 3 s observed
+  FaultRunOptions o;  // seed 1, fault a quarter into the second left swing, 3 s observed
   const FaultRunResult r = runFaultScenario(info.fault, o);
   SCOPED_TRACE(info.name);
   if (info.must_stop) {
@@ -53,6 +55,22 @@ INSTANTIATE_TEST_SUITE_P(EveryFaultClass, FaultInjection, ::testing::ValuesIn(fa
                            for (const char* c = param_info.param.name; *c != '\0'; ++c) n += *c == '-' ? '_' : *c;
                            return n;
                          });
+
+// The default injection time falls in the left foot's swing of the shipped gait schedule: the phase the rows'
+// expected reasons hold for (with the left leg loaded some faults stop first under another reason).
+TEST(FaultInjectionSchedule, DefaultInjectionIsAQuarterIntoALeftSwing) {
+  const control::LocomotionConfig config =
+      control::loadLocomotionConfig(std::string(RMPWBC_SOURCE_DIR) + "/sim_host/config/pat.cfg");
+  const double t = leftSwingInjectionTime(config);
+  gait::GaitScheduler gait;
+  ASSERT_EQ(gait.setParameters(config.gait), gait::ConfigError::kNone);
+  gait.update(kFaultRunStepCommandTime, {gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+  const gait::GaitState& s = gait.update(t, {});
+  EXPECT_EQ(s.phase, gait::PhaseKind::kSwing) << gait::toString(s.phase) << " at " << t << " s";
+  EXPECT_EQ(s.phase_foot, gait::Foot::kLeft);
+  EXPECT_FALSE(s.feet[static_cast<std::size_t>(gait::index(gait::Foot::kLeft))].in_contact);
+  EXPECT_NEAR(s.phase_progress, 0.25, 1e-6);
+}
 
 // Without a fault the same run is not stopped (the detections do not fire on a healthy robot).
 TEST(FaultInjectionBaseline, AHealthyRunIsNotStopped) {

@@ -165,6 +165,9 @@ int runHilCommand(int argc, char** argv) {
       fail("unknown option '" + a + "'");
     }
   }
+  if (!o.step && (!o.faults.empty() || o.push_force != 0.0)) {
+    fail("--fault and --push-force act after `step`: they cannot be combined with --no-step");
+  }
   if (o.push_force != 0.0 && o.push_start + o.push_duration > o.duration) {
     fail("the push (--push-start + --push-duration) ends after the run (--duration)");
   }

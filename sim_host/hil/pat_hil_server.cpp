@@ -111,7 +111,6 @@ bool operatorCommand(const std::string& socket, const std::string& command, doub
   return false;
 }
 
-// Legs hanging below the held body; HOLD ramps them to the stepping posture.
 // The encoder-slip fault's offset (rad at the joint): the in-process row's, far outside any joint's range.
 constexpr double kEncoderSlipRad = 3.0;
 // The error code the error-code fault reports (the in-process row's; e.g. over-temperature on T-motor firmware).
@@ -120,6 +119,7 @@ constexpr std::uint8_t kInjectedErrorCode = 3;
 // inside the sensor's range (20 g) and the parser's and monitor's plausibility limits.
 constexpr double kAccelBias = 150.0;
 
+// Legs hanging below the held body; HOLD ramps them to the stepping posture.
 Pat::ConfigVector heldConfiguration() {
   Pat::ConfigVector q;
   q << 0, 0, 0.75, 0, 0, 0, 1, 0.0, -0.2, 0.5, 0.0, -0.2, 0.5;

@@ -350,6 +350,7 @@ case $scenario in
     est=$(awk -F, 'NR == 2 { for (i = 1; i <= NF; ++i) if ($i == "est_vx") c = i } NR > 2 && $3 == "STEP" { v = $c < 0 ? -$c : $c; if (v > m) m = v } END { print m + 0 }' "$work/pat-firmware.csv")
     awk -v v="$est" 'BEGIN { exit !(v < 3.0) }' || fail "estimated base speed reached $est m/s"
     check "every STEP tick after the fault read acc_x > 100 m/s^2 ($biased); estimated |vx| stayed at most $est m/s (< 3)"
+    check_bus_damped  # the operator's stop
     ;;
   overrun)
     # The kernel stops the real-time process (SIGSTOP) for 0.3 s while it holds the robot stiff: the fault the

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Hardware-in-the-loop tests: the unmodified pat-firmware binary against `pat-sim hil` over the robot's transports
-# (CAN frames on a UNIX SOCK_SEQPACKET socket, MIP IMU bytes on a pseudo-terminal, mocap UDP), in lockstep.
+# (CAN frames on a UNIX SOCK_SEQPACKET socket, MIP IMU bytes on a pseudo-terminal, mocap UDP), in lockstep (overrun:
+# in real time).
 #   hil_scenarios.sh <build-dir> <source-dir> <scenario>
 # scenarios: stepping | push-baseline | push-proposed | push-no-avoidance | missing-motor | sigterm |
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
@@ -383,6 +384,13 @@ case $scenario in
     grep -q "lifecycle: .*DAMPING -> OFF (tick overran its deadline: $missed deadlines" "$work/fw.out" ||
       fail "DAMPING did not end in OFF with the reason kept"
     check "SIGSTOP 0.3 s in HOLD: HOLD -> DAMPING (tick overran its deadline: $missed deadlines ($ms ms) missed, more than 50) -> OFF"
+    # The tick log: the tick after the gap is in DAMPING, and its time (the deadline it ran for) lies the skipped
+    # periods after the previous tick's.
+    tick=$(echo "$line" | sed -n 's/^lifecycle: tick \([0-9]*\):.*/\1/p')
+    logged=$(awk -F, -v t="$tick" '$1 == t - 1 { before = $2 } $1 == t { printf "%s %.0f", $3, 1000 * ($2 - before) }' "$work/pat-firmware.csv")
+    [ "${logged%% *}" = DAMPING ] && [ "${logged#* }" -eq $(( ms + 2 )) ] ||
+      fail "the tick log at tick $tick: '$logged' (expected DAMPING, $(( ms + 2 )) ms after the previous tick)"
+    check "the tick log at tick $tick: state DAMPING, ${logged#* } ms after the previous tick"
     overruns=$(echo "$status" | sed -n 's/^overruns: \([0-9]*\)/\1/p')
     [ "${overruns:-0}" -ge 1 ] || fail "pat-ctl status shows no overrun: $status"
     check "pat-ctl status: overruns $overruns"

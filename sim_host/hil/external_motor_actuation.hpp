@@ -108,16 +108,17 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
     for (;;) {
       const hal::can::CanStatus status = transport_.receive(frame, timeout);
       if (status == hal::can::CanStatus::kTimeout) return CollectResult::kIdle;
-      if (status == hal::can::CanStatus::kBusError) return CollectResult::kClosed;
+      if (status == hal::can::CanStatus::kBusError) {
+        takeFramesLeftAtClose();
+        return CollectResult::kClosed;
+      }
       if (status != hal::can::CanStatus::kOk) continue;
       if (hal::can::isLockstepSync(frame)) {
         ++syncs_;
         if (until_sync) return CollectResult::kSync;
         continue;
       }
-      ++frames_;
-      account(frame);
-      motors_->dispatch(frame);
+      take(frame);
     }
   }
 
@@ -188,6 +189,27 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
       if (absent_[static_cast<std::size_t>(j)]) motors_->motor(j).setResponding(false);
     }
   }
+
+  void take(const hal::can::CanFrame& frame) {
+    ++frames_;
+    account(frame);
+    motors_->dispatch(frame);
+  }
+
+  // The program closed the bus. A UNIX socket closed while frames for it were still unread reports ECONNRESET to
+  // its peer ahead of the frames the peer has not read yet (the program's last ones, e.g. the off sequence it sent
+  // just before closing after a bus error): the next receives return those, then the end of the stream. On a CAN
+  // bus they were on the wire, so they are taken.
+  void takeFramesLeftAtClose() {
+    hal::can::CanFrame frame;
+    for (int n = 0; n < kMaxFramesLeftAtClose; ++n) {
+      const hal::can::CanStatus status = transport_.receive(frame, std::chrono::microseconds{0});
+      if (status == hal::can::CanStatus::kBadFrame) continue;
+      if (status != hal::can::CanStatus::kOk) return;
+      if (!hal::can::isLockstepSync(frame)) take(frame);
+    }
+  }
+  static constexpr int kMaxFramesLeftAtClose = 64 * kJoints;
 
   void account(const hal::can::CanFrame& frame) {
     if (!watching_) return;

@@ -14,6 +14,7 @@
 #include "hal/can/lockstep_transport.hpp"
 #include "hal/motor/motor_spec.hpp"
 #include "hal/motor/mit_protocol.hpp"
+#include "sim_host/hil/reply_fault_transport.hpp"
 #include "sim_host/motors/emulated_motor_set.hpp"
 #include "sim_host/simulation/joint_actuation.hpp"
 
@@ -67,7 +68,8 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
 
   ExternalMotorActuation(hal::can::CanTransport& device_side, const Mapping& mapping,
                          const motors::EmulatedMotorSettings& settings = {})
-      : transport_(device_side), replies_(device_side), mapping_(mapping), settings_(settings) {
+      : transport_(device_side), reply_faults_(device_side), replies_(reply_faults_), mapping_(mapping),
+        settings_(settings) {
     motors_ = std::make_unique<motors::EmulatedMotorSet<kJoints>>(replies_, mapping_, settings_);
   }
 
@@ -106,16 +108,17 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
     for (;;) {
       const hal::can::CanStatus status = transport_.receive(frame, timeout);
       if (status == hal::can::CanStatus::kTimeout) return CollectResult::kIdle;
-      if (status == hal::can::CanStatus::kBusError) return CollectResult::kClosed;
+      if (status == hal::can::CanStatus::kBusError) {
+        takeFramesLeftAtClose();
+        return CollectResult::kClosed;
+      }
       if (status != hal::can::CanStatus::kOk) continue;
       if (hal::can::isLockstepSync(frame)) {
         ++syncs_;
         if (until_sync) return CollectResult::kSync;
         continue;
       }
-      ++frames_;
-      account(frame);
-      motors_->dispatch(frame);
+      take(frame);
     }
   }
 
@@ -145,6 +148,15 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
   // From now on, every second period this motor's reply is sent after the period's SYNC (lockstep): the program's
   // read of the period misses it (stale), the next period's answer carries it before the fresh one.
   void setLateReplies(int motor_id) { replies_.setLateMotor(motor_id); }
+  // From now on this motor's replies report `fault` (reply_fault_transport.hpp); false if no joint has the id.
+  bool setReplyFault(int motor_id, ReplyFault fault, double slip = 0.0, std::uint8_t error_code = 0) {
+    for (const auto& m : mapping_) {
+      if (m.motor_id != motor_id) continue;
+      reply_faults_.set(m, fault, slip, error_code);
+      return true;
+    }
+    return false;
+  }
   // Frames sent as they are (bad-frame injection), before the replies.
   void sendRaw(const hal::can::CanFrame& frame) { transport_.send(frame); }
 
@@ -166,7 +178,8 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
 
  private:
   hal::can::CanTransport& transport_;
-  LateReplyTransport replies_;  // the motors' side of transport_
+  ReplyFaultTransport reply_faults_;  // rewrites one motor's replies on their way to transport_
+  LateReplyTransport replies_;        // the motors' side of reply_faults_
   std::uint64_t reply_rounds_ = 0;
   Mapping mapping_;
   motors::EmulatedMotorSettings settings_;
@@ -176,6 +189,27 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
       if (absent_[static_cast<std::size_t>(j)]) motors_->motor(j).setResponding(false);
     }
   }
+
+  void take(const hal::can::CanFrame& frame) {
+    ++frames_;
+    account(frame);
+    motors_->dispatch(frame);
+  }
+
+  // The program closed the bus. A UNIX socket closed while frames for it were still unread reports ECONNRESET to
+  // its peer ahead of the frames the peer has not read yet (the program's last ones, e.g. the off sequence it sent
+  // just before closing after a bus error): the next receives return those, then the end of the stream. On a CAN
+  // bus they were on the wire, so they are taken.
+  void takeFramesLeftAtClose() {
+    hal::can::CanFrame frame;
+    for (int n = 0; n < kMaxFramesLeftAtClose; ++n) {
+      const hal::can::CanStatus status = transport_.receive(frame, std::chrono::microseconds{0});
+      if (status == hal::can::CanStatus::kBadFrame) continue;
+      if (status != hal::can::CanStatus::kOk) return;
+      if (!hal::can::isLockstepSync(frame)) take(frame);
+    }
+  }
+  static constexpr int kMaxFramesLeftAtClose = 64 * kJoints;
 
   void account(const hal::can::CanFrame& frame) {
     if (!watching_) return;

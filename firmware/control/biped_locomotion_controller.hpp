@@ -188,6 +188,9 @@ class BipedLocomotionController {
   [[nodiscard]] const Estimate& stateEstimate() const { return estimate_used_; }
   [[nodiscard]] const gait::GaitState& gaitState() const { return gait_.state(); }
   [[nodiscard]] const typename Wbc::Output& wbcOutput() const { return wbc_output_; }
+  // The whole-body controller and the command it got this tick, for probes that re-evaluate its RMP tree.
+  [[nodiscard]] const Wbc& wholeBodyController() const { return wbc_; }
+  [[nodiscard]] const typename Wbc::Command& wholeBodyCommand() const { return wbc_command_; }
   [[nodiscard]] const typename Robot::Data& modelData() const { return data_; }
   [[nodiscard]] const planning::TvrOutput& lastFootstepPlan() const { return tvr_output_; }
   [[nodiscard]] const Eigen::Vector2d& referencePosition() const { return reference_xy_; }

@@ -6,13 +6,19 @@
 // one of seeds 1-6 (measured over seeds 1-20: `pat-sim sweep --forces 30:120:10 --directions 90 --instants T2
 // --strategies baseline,proposed,no-avoidance --seeds 20`, sim_host/README.md):
 //   30 N: every strategy recovers without crossing;
-//   40 N: the baseline, whose region forbids crossing, never crosses and falls; the extended region crosses on
-//         every seed and recovers more often than the baseline.
-// The paper's Fig. 4(b) contrast (baseline falls, no-avoidance collides, proposed recovers) does not appear with
-// this gait (the collision RMPs do not keep the shanks apart in its crossing steps; README), so it is tested on
-// the named alternative configuration where it does: pat-0.4s-gait.cfg, 125 N.
+//   40 N: the baseline, whose region forbids crossing, never crosses and falls; the proposed strategy crosses on
+//         5 of the 6 seeds (on seed 6 its collision RMP keeps a foothold planned 2.6 cm across from being crossed)
+//         and recovers more often than the baseline.
+// Over seeds 1-10 at 40 N (PushRecoveryShippedGait.CollisionRmpsKeepTheCrossingStepsClear): the proposed strategy
+// crosses without a collision on most seeds while the same crossing without the RMPs collides on most; measured
+// (seeds 1-20, kd 60 in pat.cfg): proposed crosses without collision on 15, collides on 0; no-avoidance collides on
+// 12; the paper's Fig. 4(b) case (baseline falls, no-avoidance crosses and collides, proposed crosses without a
+// collision and recovers) on 8 of 20. Before kd was raised from 10 (the 0.4 s gait's value) the proposed strategy
+// collided on 13 of 20 and the Fig. 4(b) case appeared on none (sim_host/README.md, "Collision RMPs in this gait's
+// crossing steps"). The 0.4 s gait's Fig. 4(b) (pat-0.4s-gait.cfg, 125 N) is tested below as before.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "sim_host/app/pat_locomotion_scenarios.hpp"
@@ -56,18 +62,52 @@ TEST(PushRecoveryShippedGait, ModeratePushIsRecoveredWithoutCrossingByEveryStrat
 }
 
 TEST(PushRecoveryShippedGait, StrongerPushNeedsTheCrossingStepTheBaselineForbids) {
-  int baseline_successes = 0, proposed_successes = 0;
+  int baseline_successes = 0, proposed_successes = 0, proposed_crossing = 0;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
     const LocomotionScenarioResult b = runPush(PushStrategy::kBaseline, 40.0, seed);
     const LocomotionScenarioResult p = runPush(PushStrategy::kProposed, 40.0, seed);
     SCOPED_TRACE("seed " + std::to_string(seed));
     EXPECT_EQ(b.crossing_steps, 0) << "baseline: " << summary(b);
     EXPECT_FALSE(b.success()) << "baseline: " << summary(b);
-    EXPECT_GE(p.crossing_steps, 1) << "proposed: " << summary(p);
     baseline_successes += b.success() ? 1 : 0;
     proposed_successes += p.success() ? 1 : 0;
+    proposed_crossing += p.crossing_steps >= 1 ? 1 : 0;
   }
+  EXPECT_GE(proposed_crossing, kSeeds - 1);
   EXPECT_GT(proposed_successes, baseline_successes);
+}
+
+// What the collision RMPs are for: at 40 N the extended region's crossing step collides without them on most seeds;
+// with them the proposed strategy crosses without a collision on most seeds and recovers more often.
+TEST(PushRecoveryShippedGait, CollisionRmpsKeepTheCrossingStepsClear) {
+  constexpr int kCrossingSeeds = 10;
+  int proposed_clear_crossings = 0, proposed_collisions = 0, proposed_successes = 0;
+  int unavoided_collisions = 0, unavoided_successes = 0, fig4b_cases = 0;
+  for (std::uint64_t seed = 1; seed <= kCrossingSeeds; ++seed) {
+    const LocomotionScenarioResult b = runPush(PushStrategy::kBaseline, 40.0, seed);
+    const LocomotionScenarioResult p = runPush(PushStrategy::kProposed, 40.0, seed);
+    const LocomotionScenarioResult n = runPush(PushStrategy::kNoAvoidance, 40.0, seed);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const bool clear_crossing = p.crossing_steps >= 1 && p.self_collisions == 0;
+    proposed_clear_crossings += clear_crossing ? 1 : 0;
+    proposed_collisions += p.self_collisions > 0 ? 1 : 0;
+    proposed_successes += p.success() ? 1 : 0;
+    unavoided_collisions += n.self_collisions > 0 ? 1 : 0;
+    unavoided_successes += n.success() ? 1 : 0;
+    fig4b_cases += !b.success() && b.crossing_steps == 0 && n.crossing_steps >= 1 && n.self_collisions > 0 &&
+                           clear_crossing && p.success()
+                       ? 1
+                       : 0;
+    std::printf("seed %d  proposed: %s\n         no-avoidance: %s\n", static_cast<int>(seed), summary(p).c_str(),
+                summary(n).c_str());
+  }
+  // Measured on seeds 1-10: 9 clear crossings, 0 collisions, 9 recoveries; no-avoidance 7 collisions, 3
+  // recoveries; the Fig. 4(b) case on 6. The bounds leave a margin of two to three seeds.
+  EXPECT_GE(proposed_clear_crossings, 7);
+  EXPECT_LE(proposed_collisions, 1);
+  EXPECT_GE(unavoided_collisions, 5);
+  EXPECT_GT(proposed_successes, unavoided_successes);
+  EXPECT_GE(fig4b_cases, 4);
 }
 
 // The paper's Fig. 4(b) on the 0.4 s gait (push in the right swing at 2.14 s with that gait).

@@ -12,7 +12,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <exception>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -24,6 +26,7 @@
 #include "firmware/rmp/symmetric_pseudo_inverse.hpp"
 #include "firmware/wbc/projected_rmp_pullback.hpp"
 #include "sim_host/app/pat_stepping_setup.hpp"
+#include "test/support/probe_arguments.hpp"
 
 using rmpwbc::sim::Pat;
 
@@ -39,19 +42,27 @@ rmpwbc::geometry::Capsule worldCapsule(const Pat::Data& d, int index) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 4) {
-    std::fprintf(stderr, "usage: crossing_probe strategy force seed [config] [push_start] [duration] [max_distance]\n");
-    return 2;
-  }
+  const rmpwbc::test::ProbeArguments args(
+      argc, argv, "crossing_probe", "strategy force_N seed [config] [push_start_s] [duration_s] [max_distance_m]", 3,
+      7);
   const std::string strategy = argv[1];
-  const double force = std::atof(argv[2]);
-  const auto seed = static_cast<std::uint64_t>(std::atoll(argv[3]));
-  const char* cfg = argc > 4 ? argv[4] : "sim_host/config/pat.cfg";
-  const double push_start = argc > 5 ? std::atof(argv[5]) : 2.462;
-  const double duration = argc > 6 ? std::atof(argv[6]) : push_start + 3.0;
-  const double max_distance = argc > 7 ? std::atof(argv[7]) : 0.12;
+  if (strategy != "baseline" && strategy != "proposed" && strategy != "no-avoidance") {
+    args.fail("strategy must be baseline, proposed or no-avoidance, not '" + strategy + "'");
+  }
+  const double force = args.real(2, 0.0, "force_N");
+  const std::uint64_t seed = args.integer(3, 1, "seed");
+  const char* cfg = args.text(4, "sim_host/config/pat.cfg");
+  const double push_start = args.real(5, 2.462, "push_start_s");
+  const double duration = args.real(6, push_start + 3.0, "duration_s");
+  if (!(duration > 0.0 && duration <= 3600.0)) args.fail("duration must lie in (0, 3600] s");
+  const double max_distance = args.real(7, 0.12, "max_distance_m");
 
-  rmpwbc::control::LocomotionConfig config = rmpwbc::control::loadLocomotionConfig(cfg);
+  rmpwbc::control::LocomotionConfig config;
+  try {
+    config = rmpwbc::control::loadLocomotionConfig(cfg);
+  } catch (const std::exception& e) {
+    args.fail(e.what());
+  }
   config.tvr.region.type = strategy == "baseline" ? rmpwbc::planning::SteppingRegionType::kConservative
                                                   : rmpwbc::planning::SteppingRegionType::kExtended;
   config.collision_avoidance = strategy != "no-avoidance";

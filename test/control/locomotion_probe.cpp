@@ -7,75 +7,45 @@
 #include <cstdlib>
 #include <exception>
 #include <memory>
-#include <optional>
-#include <string>
 
-#include "firmware/config/strict_number.hpp"
 #include "firmware/control/locomotion_config_file.hpp"
 #include "sim_host/app/pat_stepping_setup.hpp"
+#include "test/support/probe_arguments.hpp"
 
 using rmpwbc::sim::Pat;
 
-namespace {
-
-// A probe is still a program people type arguments into: a typo stops it instead of running on atof's 0.
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "locomotion_probe: %s\nusage: locomotion_probe [duration step(0/1) truth(0/1) push_force_N "
-               "config_path push_time]\n",
-               why.c_str());
-  std::exit(2);
-}
-
-double number(const char* text, const char* what) {
-  std::string why;
-  const std::optional<double> v = rmpwbc::config::parseStrictDouble(text, why);
-  if (!v) usage(std::string(what) + ": " + why);
-  return *v;
-}
-
-double argument(int argc, char** argv, int index, double fallback, const char* what) {
-  return argc > index ? number(argv[index], what) : fallback;
-}
-
-double environment(const char* name, double fallback) {
-  const char* text = std::getenv(name);
-  return text != nullptr ? number(text, name) : fallback;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  if (argc > 7) usage("too many arguments");
-  const double duration = argument(argc, argv, 1, 3.0, "duration");
-  if (!(duration > 0.0 && duration <= 3600.0)) usage("duration must lie in (0, 3600] s");
-  const bool step = argument(argc, argv, 2, 1.0, "step") != 0.0;
-  const bool truth = argument(argc, argv, 3, 0.0, "truth") != 0.0;
-  const double push = argument(argc, argv, 4, 0.0, "push_force_N");
-  const char* cfg = argc > 5 ? argv[5] : "sim_host/config/pat.cfg";
-  const double push_time = argument(argc, argv, 6, 1.4, "push_time");
+  const rmpwbc::test::ProbeArguments args(argc, argv, "locomotion_probe",
+                                          "[duration step(0/1) truth(0/1) push_force_N config_path push_time]", 0, 6);
+  const double duration = args.real(1, 3.0, "duration");
+  if (!(duration > 0.0 && duration <= 3600.0)) args.fail("duration must lie in (0, 3600] s");
+  const bool step = args.real(2, 1.0, "step") != 0.0;
+  const bool truth = args.real(3, 0.0, "truth") != 0.0;
+  const double push = args.real(4, 0.0, "push_force_N");
+  const char* cfg = args.text(5, "sim_host/config/pat.cfg");
+  const double push_time = args.real(6, 1.4, "push_time");
   rmpwbc::sim::StandingPosture posture;
-  posture.abduction = environment("ABD", posture.abduction);
-  posture.knee = environment("KNEE", posture.knee);
+  posture.abduction = args.environment("ABD", posture.abduction);
+  posture.knee = args.environment("KNEE", posture.knee);
   const Pat::ConfigVector q = rmpwbc::sim::standingConfiguration(posture);
   std::printf("initial abduction %.3f hip %.3f knee %.3f base z %.3f\n", q[7], q[8], q[9], q[2]);
   auto sim = rmpwbc::sim::makePatSimulation(q);
-  const double push_x = environment("PUSHX", 0.0);
+  const double push_x = args.environment("PUSHX", 0.0);
   if (push != 0.0 || push_x != 0.0) sim->addBasePush({Eigen::Vector3d(push_x, push, 0), push_time, 0.02});
   auto controller = std::make_unique<rmpwbc::sim::PatController>();
   rmpwbc::control::LocomotionConfig config;
   try {
     config = rmpwbc::control::loadLocomotionConfig(cfg);
   } catch (const std::exception& e) {
-    usage(e.what());
+    args.fail(e.what());
   }
   if (const char* err = controller->setConfig(config)) {
     std::printf("config error: %s\n", err);
     return 1;
   }
   bool commanded = false;
-  const double every_ticks = environment("EVERY", 25.0);
-  if (!(every_ticks >= 1.0 && every_ticks <= 1e9)) usage("EVERY must be at least 1 tick");
+  const double every_ticks = args.environment("EVERY", 25.0);
+  if (!(every_ticks >= 1.0 && every_ticks <= 1e9)) args.fail("EVERY must be at least 1 tick");
   const int every = static_cast<int>(every_ticks);
   double max_dz = 0.0, max_yaw = 0.0, max_td = 0.0, max_xy = 0.0, max_tilt = 0.0;
   int touchdowns = 0;

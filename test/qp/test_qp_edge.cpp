@@ -164,7 +164,7 @@ TEST(qpEdge, ColdSolveWithInactiveInequalitiesIsSettledDirectly) {
   p.g << -2.0, 4.0, -1.0, 0.0;  // unconstrained minimum (1, -1, 1)
   p.A_eq.setZero();
   p.A_eq.row(0) << 0.0, 0.0, 1.0, 0.0;
-  p.b_eq << 3.0;  // x2 = 3
+  p.b_eq << 3.0, 0.0;  // x2 = 3 (the second row is unused padding: num_eq = 1)
   p.A_in.setZero();
   for (int i = 0; i < 3; ++i) p.A_in(i, i) = 1.0;
   p.b_in << -5.0, -5.0, -5.0, 0, 0, 0;  // x >= -5: inactive at (1, -1, 3)

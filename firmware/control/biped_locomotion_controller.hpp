@@ -133,6 +133,7 @@ class BipedLocomotionController {
     checked_sensors_ = sensors_in;
     sensor_monitor_.check(checked_sensors_);
     const Sensors& sensors = checked_sensors_;
+    if (supervisor_.status().state != safety::SafetyState::kRunning) return holdSafeState(sensors, commands);
     if (!started_) start(sensors);
     const gait::GaitState& gs = gait_.update(t, pending_command_);
     pending_command_ = gait::GaitCommand{};
@@ -193,6 +194,19 @@ class BipedLocomotionController {
   [[nodiscard]] const Eigen::Vector2d& referencePosition() const { return reference_xy_; }
 
  private:
+  // A tick after a latched fault. Only the safe state runs (the supervisor's joint damping, then motors off):
+  // estimation, gait, MPC and WBC stop, because their state no longer describes the robot (safety_supervisor.hpp)
+  // and nothing they compute reaches the motors. On a fallen robot that is most of the tick's CPU. The status
+  // keeps the values of the tick that tripped, except time, safety state and result.
+  ControllerResult holdSafeState(const Sensors& sensors, Commands& commands) {
+    Status& st = status_;
+    st.safety = supervisor_.update(sensors, safety::SafetyInputs<kFeet>{}, commands);
+    st.fault = supervisor_.status().reason;
+    st.result = ControllerResult::kSafetyStop;
+    ++tick_;
+    return st.result;
+  }
+
   const char* applyConfig(const LocomotionConfig& c) {
     if (gait::GaitScheduler::validate(c.gait) != gait::ConfigError::kNone) {
       return gait::toString(gait::GaitScheduler::validate(c.gait));

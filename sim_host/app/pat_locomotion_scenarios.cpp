@@ -116,8 +116,8 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   LocomotionScenarioResult r;
   const double dt = sim->settings().control_period;
   const auto ticks = static_cast<std::int64_t>(std::llround(o.duration / dt));
-  r.table = RunRecorder(columns(), static_cast<std::size_t>(ticks));
-  std::vector<double> row(r.table.columnCount());
+  if (o.record_table) r.table = RunRecorder(columns(), static_cast<std::size_t>(ticks));
+  std::vector<double> row(r.table.columnCount());  // empty without a table
   if (o.record_frames) r.frames.reserve(static_cast<std::size_t>(ticks));
   const bool pushed = o.scenario == "push" && o.push_force != 0.0 && o.push_duration > 0.0;
   const double push_angle = o.push_direction_deg * std::numbers::pi / 180.0;
@@ -167,22 +167,6 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       r.safety_reason = safety::toString(st.fault);
       r.safety_time = s.time();
     }
-    std::size_t k = 0;
-    row[k++] = s.time();
-    for (int i = 0; i < 13; ++i) row[k++] = s.q()[i];
-    for (int f = 0; f < 2; ++f) {
-      for (int a = 0; a < 3; ++a) row[k++] = truth.foot_position[f][a];
-    }
-    for (int f = 0; f < 2; ++f) row[k++] = st.in_contact[f] ? 1.0 : 0.0;
-    for (int f = 0; f < 2; ++f) {
-      for (int a = 0; a < 2; ++a) row[k++] = st.swing_target[f][a];
-    }
-    for (int j = 0; j < 6; ++j) row[k++] = s.appliedTorques()[j];
-    row[k++] = controller->stateEstimate().base_position.z();
-    row[k++] = yaw;
-    row[k++] = st.min_collision_distance;
-    row[k++] = s.selfCollisions().inCollision() ? 1.0 : 0.0;
-    row[k++] = static_cast<double>(static_cast<int>(st.safety));
     const auto& est = controller->stateEstimate();
     const auto& cmd = s.lastCommands();
     const auto& sensors = s.lastSensors();
@@ -192,33 +176,51 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
     const Eigen::Vector3d push = push_now ? Eigen::Vector3d(o.push_force * std::cos(push_angle),
                                                             o.push_force * std::sin(push_angle), 0.0)
                                           : Eigen::Vector3d::Zero();
-    for (int i = 0; i < 12; ++i) row[k++] = s.v()[i];
-    for (int j = 0; j < 6; ++j) row[k++] = sensors.joint_velocity[j];
-    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].q_des;
-    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].qd_des;
-    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].kp;
-    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].kd;
-    for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].tau_ff;
-    row[k++] = est.base_position.x();
-    row[k++] = est.base_position.y();
-    for (int a = 0; a < 3; ++a) row[k++] = est.base_velocity[a];
-    for (int f = 0; f < 2; ++f) {
-      for (int a = 0; a < 3; ++a) row[k++] = st.mpc_force[f][a];
+    if (o.record_table) {
+      std::size_t k = 0;
+      row[k++] = s.time();
+      for (int i = 0; i < 13; ++i) row[k++] = s.q()[i];
+      for (int f = 0; f < 2; ++f) {
+        for (int a = 0; a < 3; ++a) row[k++] = truth.foot_position[f][a];
+      }
+      for (int f = 0; f < 2; ++f) row[k++] = st.in_contact[f] ? 1.0 : 0.0;
+      for (int f = 0; f < 2; ++f) {
+        for (int a = 0; a < 2; ++a) row[k++] = st.swing_target[f][a];
+      }
+      for (int j = 0; j < 6; ++j) row[k++] = s.appliedTorques()[j];
+      row[k++] = controller->stateEstimate().base_position.z();
+      row[k++] = yaw;
+      row[k++] = st.min_collision_distance;
+      row[k++] = s.selfCollisions().inCollision() ? 1.0 : 0.0;
+      row[k++] = static_cast<double>(static_cast<int>(st.safety));
+      for (int i = 0; i < 12; ++i) row[k++] = s.v()[i];
+      for (int j = 0; j < 6; ++j) row[k++] = sensors.joint_velocity[j];
+      for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].q_des;
+      for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].qd_des;
+      for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].kp;
+      for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].kd;
+      for (int j = 0; j < 6; ++j) row[k++] = cmd.joints[j].tau_ff;
+      row[k++] = est.base_position.x();
+      row[k++] = est.base_position.y();
+      for (int a = 0; a < 3; ++a) row[k++] = est.base_velocity[a];
+      for (int f = 0; f < 2; ++f) {
+        for (int a = 0; a < 3; ++a) row[k++] = st.mpc_force[f][a];
+      }
+      for (int f = 0; f < 2; ++f) {
+        for (int a = 0; a < 3; ++a) row[k++] = st.wbc_force[f][a];
+      }
+      for (int f = 0; f < 2; ++f) {
+        const Eigen::Vector3d grf = s.footForce(f);
+        for (int a = 0; a < 3; ++a) row[k++] = grf[a];
+      }
+      for (int f = 0; f < 2; ++f) row[k++] = touchdown[f] ? 1.0 : 0.0;
+      row[k++] = static_cast<double>(static_cast<int>(st.phase));
+      row[k++] = push.x();
+      row[k++] = push.y();
+      row[k++] = st.active_collision_rmps;
+      row[k++] = 1e-3 * static_cast<double>(record.update_ns);
+      r.table.addRow(row.data());
     }
-    for (int f = 0; f < 2; ++f) {
-      for (int a = 0; a < 3; ++a) row[k++] = st.wbc_force[f][a];
-    }
-    for (int f = 0; f < 2; ++f) {
-      const Eigen::Vector3d grf = s.footForce(f);
-      for (int a = 0; a < 3; ++a) row[k++] = grf[a];
-    }
-    for (int f = 0; f < 2; ++f) row[k++] = touchdown[f] ? 1.0 : 0.0;
-    row[k++] = static_cast<double>(static_cast<int>(st.phase));
-    row[k++] = push.x();
-    row[k++] = push.y();
-    row[k++] = st.active_collision_rmps;
-    row[k++] = 1e-3 * static_cast<double>(record.update_ns);
-    r.table.addRow(row.data());
     if (o.record_frames || o.on_frame) {
       PatRunFrame fr;
       fr.tick = static_cast<std::uint64_t>(s.tick());

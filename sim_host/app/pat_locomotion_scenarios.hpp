@@ -47,6 +47,9 @@ struct LocomotionScenarioOptions {
   // so needs no memory per tick) and, if record_frames, kept in result.frames. Both off for sweeps.
   std::function<void(const PatRunFrame&)> on_frame;
   bool record_frames = false;
+  // One row per tick in result.table (locomotionColumns()), for the CSV and plots of a single run. Off for sweeps:
+  // they keep only the result's summary, and a table is about 1 kB per tick that each branched trial would copy.
+  bool record_table = true;
 };
 
 struct Touchdown {

@@ -295,6 +295,7 @@ LocomotionScenarioOptions pushTrialOptions(const PushSweepPlan& plan, const Push
   o.push_start = trial.push_time;
   o.push_duration = plan.sweep.push_duration;
   o.strategy = trial.strategy;
+  o.record_table = false;  // a trial's result is its summary row
   return o;
 }
 

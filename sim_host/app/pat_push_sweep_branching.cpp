@@ -1,12 +1,10 @@
 #include "sim_host/app/pat_push_sweep_branching.hpp"
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -17,11 +15,13 @@
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
 
 #include "sim_host/app/pat_push_sweep_outputs.hpp"
+#include "sim_host/app/pat_push_sweep_work_queue.hpp"
 #include "sim_host/simulation/simulation.hpp"
 
 namespace rmpwbc::sim {
@@ -154,11 +154,13 @@ void writeAll(int fd, const std::string& text) {
   }
 }
 
-// In a worker process: runs one lead-in group, forking one child per remaining trial at the branch tick. Each
-// child writes its row ("index,row\n", one write: pipe writes up to PIPE_BUF are atomic) to `results_fd` and
-// exits; the worker waits for it before forking the next, so a worker holds one trial at a time. Lines starting
-// with '!' report a failure.
-void runGroupInWorker(const PushSweepPlan& plan, const std::vector<std::size_t>& trials, int results_fd) {
+// In a worker process: runs the lead-in of group `group` (plan indices `trials`) and, at the branch tick, forks one
+// child per trial it claims from `queue` (other workers may claim trials of the same group). Each child writes
+// its row ("index,row\n", one write: pipe writes up to PIPE_BUF are atomic) to `results_fd` and exits; the worker
+// waits for it before claiming the next, so a worker holds one trial at a time. Lines starting with '!' report a
+// failure.
+void runGroupInWorker(const PushSweepPlan& plan, const std::vector<std::size_t>& trials, std::size_t group,
+                      BranchWorkQueue& queue, int results_fd) {
   const PushTrial& first = plan.trials[trials.front()];
   LocomotionScenarioOptions o = pushTrialOptions(plan, first);
   o.push_force = 0.0;  // the lead-in has no push; each child adds its own
@@ -168,7 +170,8 @@ void runGroupInWorker(const PushSweepPlan& plan, const std::vector<std::size_t>&
   bool branched = false;
   o.on_branch = [&](PatSimulation& sim) {
     branched = true;
-    for (std::size_t index : trials) {
+    for (std::size_t k = queue.claimTrial(group); k < trials.size(); k = queue.claimTrial(group)) {
+      const std::size_t index = trials[k];
       std::fflush(nullptr);
       const pid_t pid = ::fork();
       if (pid < 0) {
@@ -210,7 +213,8 @@ void runGroupInWorker(const PushSweepPlan& plan, const std::vector<std::size_t>&
     if (!branched) {
       // The lead-in ended (fell or stopped) before any push: every trial of the group ends exactly so, as the
       // unbranched run would, whose push had not started yet.
-      for (std::size_t index : trials) {
+      for (std::size_t k = queue.claimTrial(group); k < trials.size(); k = queue.claimTrial(group)) {
+        const std::size_t index = trials[k];
         writeAll(results_fd,
                  std::to_string(index) + "," + pushSweepCsvRow(pushTrialResult(plan.trials[index], r)) + "\n");
       }
@@ -378,18 +382,21 @@ BranchedSweepRun runBranchedPushSweep(const PushSweepPlan& plan, const BranchedS
     ::close(file_fd);
     throw std::runtime_error("pipe failed");
   }
-  // The next group to take, shared by the worker processes.
-  void* shared =
-      ::mmap(nullptr, sizeof(std::atomic<std::size_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (shared == MAP_FAILED) {
+  // Which group and trial comes next, shared by the worker processes.
+  std::vector<std::size_t> group_sizes;
+  for (const auto& g : work) group_sizes.push_back(g.size());
+  std::optional<BranchWorkQueue> queue;
+  try {
+    queue.emplace(std::move(group_sizes));
+  } catch (const std::exception&) {
     ::close(file_fd);
     ::close(pipe_fds[0]);
     ::close(pipe_fds[1]);
-    throw std::runtime_error("mmap failed");
+    throw;
   }
-  auto* next = new (shared) std::atomic<std::size_t>(0);
 
-  const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(options.jobs), work.size()));
+  // More workers than groups is fine: the extra ones join groups (one worker per trial at most).
+  const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(options.jobs), to_do));
   std::vector<pid_t> pids;
   std::fflush(nullptr);
   for (int w = 0; w < workers; ++w) {
@@ -399,9 +406,9 @@ BranchedSweepRun runBranchedPushSweep(const PushSweepPlan& plan, const BranchedS
       ::close(pipe_fds[0]);
       ::close(file_fd);
       for (;;) {
-        const std::size_t g = next->fetch_add(1);
+        const std::size_t g = queue->nextGroup();
         if (g >= work.size()) break;
-        runGroupInWorker(plan, work[g], pipe_fds[1]);
+        runGroupInWorker(plan, work[g], g, *queue, pipe_fds[1]);
       }
       std::fflush(nullptr);
       ::_exit(0);
@@ -449,7 +456,6 @@ BranchedSweepRun runBranchedPushSweep(const PushSweepPlan& plan, const BranchedS
       failure = "a worker process ended abnormally (status " + std::to_string(status) + ")";
     }
   }
-  ::munmap(shared, sizeof(std::atomic<std::size_t>));
   if (!failure.empty())
     throw std::runtime_error("sweep stopped: " + failure + " (finished trials kept in " + trials_path +
                              "; run the same command again to continue)");

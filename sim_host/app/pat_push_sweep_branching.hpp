@@ -5,7 +5,9 @@
 // tick before the push starts it saves the whole run by fork() (controller, ODE world, emulated motors and CAN
 // bus, sensor noise generators, detectors: the child is a bit-exact copy of the process), adds the trial's push in
 // the child and lets the child finish the trial. A trial's CSV row is therefore exactly the row of the unbranched
-// run (`runPushTrial`), which test_push_sweep_branching checks. fork() rather than a snapshot of each object
+// run (`runPushTrial`), which test_push_sweep_branching checks. Workers take whole groups; once every group has
+// started, an idle worker joins the group with the most trials left (pat_push_sweep_work_queue.hpp), so that both
+// cores stay busy to the end. fork() rather than a snapshot of each object
 // because the ODE world cannot be copied, and re-setting its bodies re-normalises quaternions (not bit-exact).
 //
 // Resume. Each finished trial is appended to <folder>/trials.csv (one line per trial, written in one call, so a

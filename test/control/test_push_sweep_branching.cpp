@@ -14,6 +14,7 @@
 #include "sim_host/app/pat_push_sweep.hpp"
 #include "sim_host/app/pat_push_sweep_branching.hpp"
 #include "sim_host/app/pat_push_sweep_outputs.hpp"
+#include "sim_host/app/pat_push_sweep_work_queue.hpp"
 
 namespace {
 
@@ -227,6 +228,49 @@ TEST(BranchedSweep, EqualsUnbranchedResumesRefusesOtherSweepsAndMergesShards) {
     SCOPED_TRACE("shards");
     expectShardsMergeIntoTheOneMachineResult(&plan, &unbranched);
   }
+}
+
+// Two workers, one group of four trials: the second worker finds no group to start and joins the first's (its own
+// lead-in, trials claimed from the shared counter). Every trial must run exactly once (one progress call each)
+// and give the row of the trial simulated from the start.
+TEST(BranchedSweep, AWorkerJoiningAGroupGivesTheSameRowsOnce) {
+  PushSweep s = smallSweep();
+  s.forces = {30.0, 70.0, 90.0, 110.0};
+  s.instants = {PushInstant::kT2};
+  s.strategies = {PushStrategy::kProposed};
+  const PushSweepPlan plan = planPushSweep(s);
+  ASSERT_EQ(pushTrialGroups(plan).size(), 1u);
+  ASSERT_GE(plan.trials.size(), BranchWorkQueue::kMinTrialsToJoin);
+  const std::vector<PushTrialResult> unbranched = runPushSweep(plan, 2);
+  const fs::path folder = scratch("join");
+  BranchedSweepOptions o;
+  o.jobs = 2;
+  o.folder = folder.string();
+  std::size_t calls = 0;
+  const std::vector<PushTrialResult> branched =
+      complete(runBranchedPushSweep(plan, o, [&](std::size_t, std::size_t) { ++calls; }));
+  fs::remove_all(folder);
+  EXPECT_EQ(calls, plan.trials.size());
+  EXPECT_EQ(rows(branched), rows(unbranched));
+}
+
+TEST(BranchWorkQueue, StartsGroupsInOrderThenJoinsTheOneWithMostTrialsLeft) {
+  BranchWorkQueue q({5, 2, 4});
+  EXPECT_EQ(q.nextGroup(), 0u);
+  EXPECT_EQ(q.nextGroup(), 1u);
+  EXPECT_EQ(q.nextGroup(), 2u);
+  EXPECT_EQ(q.claimTrial(0), 0u);
+  EXPECT_EQ(q.claimTrial(0), 1u);
+  EXPECT_EQ(q.nextGroup(), 2u) << "group 2 has 4 unclaimed trials, group 0 has 3";
+  EXPECT_EQ(q.claimTrial(2), 0u);
+  EXPECT_EQ(q.claimTrial(2), 1u);
+  EXPECT_EQ(q.nextGroup(), 0u) << "group 0 now has the most (3) unclaimed trials";
+  EXPECT_EQ(q.claimTrial(0), 2u);
+  EXPECT_EQ(q.nextGroup(), q.groupCount()) << "2 unclaimed trials are not worth a lead-in";
+  EXPECT_EQ(q.claimTrial(1), 0u);
+  EXPECT_EQ(q.claimTrial(1), 1u);
+  EXPECT_EQ(q.claimTrial(1), 2u) << "claimed out: the group's size";
+  EXPECT_EQ(q.claimTrial(1), 2u);
 }
 
 TEST(PushSweepShard, ParsesIOverNAndRejectsEverythingElse) {

@@ -210,11 +210,14 @@ std::string NonRealtimeService::statusText() {
   s << "transport_errors: " << r.transport_errors << "\n";
   s << "unknown_id_frames: " << r.unknown_id_frames << "\n";
   s << "malformed_frames: " << r.malformed_frames << "\n";
+  s << "safe_off: " << hal::motor::toString(r.safe_off_phase) << " (attempts " << r.safe_off_attempts
+    << ", motors confirmed off " << static_cast<int>(r.safe_off_confirmed) << "/" << kLogJoints << ")\n";
   for (int j = 0; j < kLogJoints; ++j) {
     s << "motor " << config_.joints[static_cast<std::size_t>(j)].motor_id << " ("
       << config_.joints[static_cast<std::size_t>(j)].joint_name << "): stale_now " << r.consecutive_stale[static_cast<std::size_t>(j)]
       << " timeouts " << r.stale_reads_per_motor[static_cast<std::size_t>(j)] << " clamped "
-      << r.clamped_per_motor[static_cast<std::size_t>(j)] << "\n";
+      << r.clamped_per_motor[static_cast<std::size_t>(j)] << " velocity_saturated "
+      << r.velocity_saturated_per_motor[static_cast<std::size_t>(j)] << "\n";
   }
   s << "imu_packets: " << r.imu_packets << " (rejected " << r.imu_rejected << ")\n";
   s << "mocap_packets: " << r.mocap_accepted << " (rejected " << r.mocap_rejected << ", lost " << r.mocap_lost << ")\n";
@@ -235,7 +238,7 @@ void NonRealtimeService::writeLogHeader() {
   }
   std::fprintf(log_, ",imu_qw,imu_qx,imu_qy,imu_qz,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,mocap_x,mocap_y,mocap_z,"
                      "mocap_vx,mocap_vy,mocap_vz,est_x,est_y,est_z,est_vx,est_vy,est_vz,gait_phase,safety,"
-                     "min_collision_distance,mpc_requests,mpc_late\n");
+                     "min_collision_distance,mpc_requests,mpc_late,safe_off,safe_off_attempts,safe_off_confirmed\n");
 }
 
 void NonRealtimeService::writeLogLine(const TickLogRecord& r) {
@@ -250,8 +253,9 @@ void NonRealtimeService::writeLogLine(const TickLogRecord& r) {
                         &r.estimated_base_velocity}) {
     for (double v : *a) std::fprintf(log_, ",%.6g", v);
   }
-  std::fprintf(log_, ",%u,%u,%.6g,%llu,%llu\n", r.gait_phase, r.safety_state, r.min_collision_distance,
-               static_cast<unsigned long long>(r.mpc_sequence), static_cast<unsigned long long>(r.mpc_late_results));
+  std::fprintf(log_, ",%u,%u,%.6g,%llu,%llu,%s,%u,%u\n", r.gait_phase, r.safety_state, r.min_collision_distance,
+               static_cast<unsigned long long>(r.mpc_sequence), static_cast<unsigned long long>(r.mpc_late_results),
+               hal::motor::toString(r.safe_off_phase), r.safe_off_attempts, static_cast<unsigned>(r.safe_off_confirmed));
 }
 
 }  // namespace rmpwbc::app

@@ -69,6 +69,8 @@ PatRobot::PatRobot(RobotConfig config)
     bus_transport = lockstep_.get();
   }
   bus_ = std::make_unique<hal::motor::MotorBus<kJoints>>(*bus_transport, config_.joints, busSettings(config_));
+  safe_off_.setRetryPeriodTicks((static_cast<std::int64_t>(config_.safe_off_retry_ms) * 1000 + config_.period_us - 1) /
+                                config_.period_us);
   for (auto& j : commands_out_.joints) j = io::JointCommand{};
 }
 
@@ -133,8 +135,11 @@ int PatRobot::run(const std::atomic<int>& stop_signal) {
       tick(wake.scheduled_ns, shutdown);
     } else {
       // Lockstep: time is the simulator's (one period per tick). Without a bus there is nothing to step with, so
-      // idle at the nominal rate instead of spinning.
-      if (!busActive()) std::this_thread::sleep_for(std::chrono::nanoseconds(period_ns));
+      // idle at the nominal rate instead of spinning; likewise with a failed bus (the retried off sequence), which
+      // may have no simulator left to pace it.
+      if (!busActive() || bus_->state() == hal::motor::MotorBusState::kFault) {
+        std::this_thread::sleep_for(std::chrono::nanoseconds(period_ns));
+      }
       record_.wake_latency_ns = 0;
       record_.overrun = false;
       record_.missed_deadlines = 0;
@@ -182,6 +187,9 @@ void PatRobot::tick(std::int64_t now_ns, bool shutdown) {
       lifecycle_.advance(LifecycleState::kStop, tick_, "signal: shutting down");
     }
   }
+  // A shutdown ends a retried off sequence after its first attempt: the process exits, and says that the motors
+  // were not confirmed off.
+  if (shutting_down_ && safe_off_.retrying()) abandonSafeOff("shutdown");
   if (lifecycle_.transitions() != seen_transitions_) {
     seen_transitions_ = lifecycle_.transitions();
     enterState();
@@ -293,7 +301,11 @@ void PatRobot::takeOperatorCommand() {
       if (unix_ != nullptr) unix_->close(); else socketcan_->close();
     }
   }
-  if (refusal == nullptr && m.command == OperatorCommand::kOff) goOff("operator: off");
+  if (refusal == nullptr && m.command == OperatorCommand::kOff) {
+    // The operator's `off` also ends a retried off sequence (the operator has decided to handle the motors).
+    if (safe_off_.retrying()) safe_off_.abandon();
+    goOff("operator: off");
+  }
   record_.command = m.command;
   record_.command_sequence = m.sequence;
   if (refusal == nullptr) {
@@ -443,9 +455,7 @@ void PatRobot::setDampingCommands() {
 
 void PatRobot::actDamping(bool is_stop) {
   if (bus_->state() == hal::motor::MotorBusState::kFault) {
-    // The bus is gone: nothing can be commanded. Best effort to switch the motors off, then OFF.
-    bus_->recover();
-    goOff(is_stop ? "stopped (bus error)" : nullptr);
+    actSafeOff();
     return;
   }
   setDampingCommands();
@@ -457,7 +467,42 @@ void PatRobot::actDamping(bool is_stop) {
   goOff(is_stop ? "stopped: motors off" : nullptr);
 }
 
+// The bus failed while the motors may be in motor mode. Nothing can be commanded (no damping: it needs the
+// replies), and a single off sequence sent into a bus that is still off is lost, leaving MIT-mode motors on
+// their last command (they have no command timeout). So the off sequence is retried at a bounded rate until
+// every motor has answered it (hal/motor/safe_off_recovery.hpp), the robot staying in DAMPING with the fault
+// latched; then OFF. The operator's `off` or a shutdown ends it earlier, saying so.
+void PatRobot::actSafeOff() {
+  if (!safe_off_.retrying()) safe_off_.start();
+  for (auto& j : commands_out_.joints) j = io::JointCommand{};  // what is sent: zero torque (logged as such)
+  if (safe_off_.update(*bus_) == hal::motor::SafeOffPhase::kConfirmed) {
+    closeBus();
+    std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "all %d motors confirmed off after %u attempt%s",
+                  kJoints, safe_off_.attempts(), safe_off_.attempts() == 1 ? "" : "s");
+    lifecycle_.advanceWithDetail(LifecycleState::kOff, tick_, reason_buffer_.data());
+    return;
+  }
+  // Lockstep: a tick without a frame sends no SYNC, and the simulator's time would stand still between attempts
+  // (the bus-off it emulates would never end). End the period explicitly; on the robot this decorator is absent.
+  if (lockstep_ && !lockstep_->pendingSync()) static_cast<void>(lockstep_->flush());
+}
+
+void PatRobot::abandonSafeOff(const char* why) {
+  safe_off_.abandon();
+  closeBus();
+  std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "%s before the motors confirmed off (%d/%d, %u attempts)",
+                why, safe_off_.confirmedCount(), kJoints, safe_off_.attempts());
+  lifecycle_.advanceWithDetail(LifecycleState::kOff, tick_, reason_buffer_.data());
+}
+
 void PatRobot::goOff(const char* reason) {
+  closeBus();
+  if (lifecycle_.state() != LifecycleState::kOff) {
+    lifecycle_.advance(LifecycleState::kOff, tick_, reason != nullptr ? reason : lifecycle_.reason());
+  }
+}
+
+void PatRobot::closeBus() {
   if (bus_open_) {
     if (lockstep_) {
       if (lockstep_->pendingSync()) lockstep_->flush();  // the last frames (exit motor mode) must reach it too
@@ -465,9 +510,6 @@ void PatRobot::goOff(const char* reason) {
     }
     if (unix_ != nullptr) unix_->close(); else socketcan_->close();
     bus_open_ = false;
-  }
-  if (lifecycle_.state() != LifecycleState::kOff) {
-    lifecycle_.advance(LifecycleState::kOff, tick_, reason != nullptr ? reason : lifecycle_.reason());
   }
 }
 
@@ -540,7 +582,11 @@ void PatRobot::publishRecord() {
     r.consecutive_stale[j] = d.consecutive_stale[j];
     r.stale_reads_per_motor[j] = d.stale_reads[j];
     r.clamped_per_motor[j] = d.clamped[j];
+    r.velocity_saturated_per_motor[j] = d.velocity_saturated[j];
   }
+  r.safe_off_phase = safe_off_.phase();
+  r.safe_off_attempts = safe_off_.attempts();
+  r.safe_off_confirmed = static_cast<std::uint8_t>(safe_off_.confirmedCount());
   r.imu_packets = imu_.packets();
   r.imu_rejected = imu_.rejectedPackets();
   r.mocap_accepted = mocap_.receiver().accepted();

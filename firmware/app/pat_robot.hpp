@@ -30,6 +30,7 @@
 #include "hal/socketcan/socketcan_transport.hpp"
 #include "hal/unixcan/unix_can_transport.hpp"
 #include "hal/motor/motor_bus.hpp"
+#include "hal/motor/safe_off_recovery.hpp"
 #include "rmpwbc/robots/pat_model.hpp"
 
 namespace rmpwbc::app {
@@ -68,8 +69,11 @@ class PatRobot {
   void actHold();
   void actStep();
   void actDamping(bool is_stop);
+  void actSafeOff();
+  void abandonSafeOff(const char* why);
   void setDampingCommands();
   void goOff(const char* reason);
+  void closeBus();
   void exchangeMpc();
   void publishRecord();
   [[nodiscard]] bool busActive() const;
@@ -92,6 +96,7 @@ class PatRobot {
   RobotLifecycle lifecycle_;
   OverrunGuard overrun_guard_;  // real-time mode: a gap or persistent overruns with the motors stiff -> DAMPING
   HoldRamp<kJoints> ramp_;
+  hal::motor::SafeOffRecovery<kJoints> safe_off_;  // after a bus fault: the off sequence until every motor answered
 
   io::SensorFrame<kJoints> sensors_{};
   io::CommandFrame<kJoints> commands_out_{};

@@ -90,6 +90,10 @@ RobotConfig parseRobotConfig(const std::string& text, const std::string& origin)
   c.reply_timeout_us = r.integer("can.reply_timeout_us", 50, 1'000'000);
   c.connect_timeout_ms = r.integer("can.connect_timeout_ms", 1, 10'000);
   c.max_stale_ticks = r.integer("can.max_stale_ticks", 1, 50);
+  // After a bus fault the off sequence is retried every this many ms until every motor answered it. At least one
+  // control period's worth of margin above a tick (10 ms: five ticks; faster only fills a bus-off controller's
+  // transmit queue, ENOBUFS), at most 1 s (how long a motor may run its last command after the bus is back).
+  c.safe_off_retry_ms = r.integer("can.safe_off_retry_ms", 10, 1000);
 
   for (std::size_t j = 0; j < c.joints.size(); ++j) {
     hal::motor::JointMotorMap& m = c.joints[j];

@@ -29,6 +29,9 @@ struct RobotConfig {
   int reply_timeout_us = 200;              // per missing reply in a tick
   int connect_timeout_ms = 200;            // CONNECT: how long each motor may take to answer
   int max_stale_ticks = 5;                 // consecutive ticks without a reply before DAMPING
+  // After a bus fault: the period of the retried off sequence (zero torque, exit motor mode) until every motor
+  // has answered it (hal/motor/safe_off_recovery.hpp).
+  int safe_off_retry_ms = 100;
 
   // [motors]: one id, direction and zero offset per joint, in the controller's joint order
   std::array<hal::motor::JointMotorMap, kRobotJoints> joints = hal::motor::patJointMapping();

@@ -123,6 +123,14 @@ class RobotLifecycle {
                                                                                                          : reason);
   }
 
+  // The program's progress out of a fault with what it did about it: `detail` is appended to the latched cause
+  // ("bus error; all 6 motors confirmed off after 6 attempts"): the cause stays first, the outcome is visible.
+  void advanceWithDetail(LifecycleState next, std::int64_t tick, const char* detail) {
+    std::array<char, kReasonSize> text{};
+    std::snprintf(text.data(), text.size(), "%s; %s", reason_.data(), detail);
+    enter(next, tick, text.data());
+  }
+
   // CONNECT/ENABLE failed: OFF with the reason latched.
   void failStartup(std::int64_t tick, const char* reason) {
     fault_latched_ = true;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "firmware/app/robot_lifecycle.hpp"
+#include "hal/motor/safe_off_recovery.hpp"
 
 namespace rmpwbc::app {
 
@@ -72,6 +73,11 @@ struct TickLogRecord {
   std::array<std::uint32_t, kLogJoints> consecutive_stale{};
   std::array<std::uint64_t, kLogJoints> stale_reads_per_motor{};  // ticks without a reply (timeouts)
   std::array<std::uint64_t, kLogJoints> clamped_per_motor{};      // commands with a field clamped
+  std::array<std::uint64_t, kLogJoints> velocity_saturated_per_motor{};  // replies with the velocity at full scale
+  // The retried off sequence after a bus fault (hal/motor/safe_off_recovery.hpp).
+  hal::motor::SafeOffPhase safe_off_phase = hal::motor::SafeOffPhase::kIdle;
+  std::uint32_t safe_off_attempts = 0;
+  std::uint8_t safe_off_confirmed = 0;   // motors that answered the exit
   std::uint64_t imu_packets = 0, imu_rejected = 0;
   std::uint64_t mocap_accepted = 0, mocap_rejected = 0, mocap_lost = 0;
 

@@ -195,6 +195,7 @@ CodecError unpackReply(const can::CanFrame& frame, const MitRanges& r, MitReply&
   reply.motor_id = id;
   reply.position = fromUnsigned(pu, r.p_min, r.p_max, kPositionBits);
   reply.velocity = fromUnsigned(vu, r.v_min, r.v_max, kVelocityBits);
+  reply.velocity_saturated = vu == 0 || vu == (1u << kVelocityBits) - 1u;
   reply.torque = fromUnsigned(tu, r.t_min, r.t_max, kTorqueBits);
   reply.has_status = frame.dlc == kReplyWithStatusLength;
   reply.temperature = reply.has_status ? d[6] : 0;

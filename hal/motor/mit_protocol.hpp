@@ -75,6 +75,10 @@ struct MitReply {
   double position = 0.0;
   double velocity = 0.0;
   double torque = 0.0;
+  // The velocity field sits at its lowest or highest code (0 or 0xFFF): the motor clamped a reading at or
+  // beyond +-v_max before packing it, so the true velocity is only known to be at least that fast (or the
+  // reading is broken). `velocity` then holds the range's edge, not the joint's velocity.
+  bool velocity_saturated = false;
   bool has_status = false;          // the 8-byte variant
   std::uint8_t temperature = 0;     // deg C as sent, valid when has_status
   std::uint8_t error_code = 0;      // 0 = no fault, valid when has_status

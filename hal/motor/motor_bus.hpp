@@ -13,12 +13,16 @@
 // read()       collects replies: waits up to `reply_timeout` per frame while some motor has not answered yet,
 //              then drains whatever else is queued without waiting (bounded); the newest reply per motor wins.
 //              A motor with no reply this tick keeps its last value and gets kFaultJointStale; a reply with a
-//              non-zero error code gives kFaultJointReported.
+//              non-zero error code gives kFaultJointReported; a reply whose velocity field is at its full-scale
+//              code gives kFaultJointVelocitySaturated (the supervisor's velocity check takes it as "too fast").
 // write()      converts each joint command to its motor's output side, clamps, packs and sends one frame per
 //              motor. A disabled joint, or one whose command is not finite, is sent the zero-torque command.
 // deactivate() sends zero torque, then "exit motor mode", to every motor.
 // recover()    from kFault: best-effort zero torque and exit motor mode to every motor, then kInactive if the
 //              transport accepted the frames (activate() again to resume), else stays in kFault.
+// sendSafeOff() zero torque, then exit motor mode, to one motor, in any configured state: the building block of
+//              the retried off sequence after a bus fault (safe_off_recovery.hpp), which counts the motor's
+//              replies (diagnostics().replies) to know that the exit arrived.
 //
 // read() and write() allocate nothing, throw nothing and make at most a bounded number of transport calls.
 #pragma once
@@ -97,6 +101,8 @@ struct MotorBusDiagnostics {
   can::CanStatus last_transport_status = can::CanStatus::kOk;
   std::array<std::uint32_t, kJoints> consecutive_stale{};  // ticks since each motor last answered
   std::array<std::uint64_t, kJoints> stale_reads{};        // per motor: ticks without a reply (timeouts)
+  std::array<std::uint64_t, kJoints> replies{};            // per motor: replies accepted
+  std::array<std::uint64_t, kJoints> velocity_saturated{}; // per motor: replies with the velocity at full scale
   std::array<std::uint64_t, kJoints> clamped{};            // per motor: commands with a field clamped
   std::array<std::uint8_t, kJoints> temperature{};         // last reported, 8-byte replies only
   std::array<std::uint8_t, kJoints> error_code{};          // last reported, 8-byte replies only
@@ -212,6 +218,21 @@ class MotorBus {
     return n;
   }
 
+  // Zero torque, then "exit motor mode", to one joint's motor; returns how many of the two frames the transport
+  // accepted (the exit is sent even when the zero-torque frame failed: it is the one that switches the motor
+  // off). A motor answers each frame it receives with one reply, so after both were accepted two more replies
+  // from it mean that the exit arrived. Not in kUnconfigured (the mapping is unchecked). Never changes the state.
+  int sendSafeOff(int joint) {
+    if (state_ == MotorBusState::kUnconfigured || joint < 0 || joint >= kJoints) return 0;
+    const auto j = static_cast<std::size_t>(joint);
+    int accepted = sendZeroTorque(j) ? 1 : 0;
+    if (sendSpecial(j, SpecialCommand::kExitMotorMode)) ++accepted;
+    return accepted;
+  }
+
+  // Discards the frames already queued (bounded, no waiting): replies to commands from before a new exchange.
+  void drainReplies() { drain(); }
+
   // Sets the current position of one motor as its zero (calibration; inactive only). The motor is busy for
   // about 1.5 s afterwards (data sheet).
   MotorBusStatus setZero(int joint) {
@@ -221,7 +242,8 @@ class MotorBus {
   }
 
   MotorBusStatus read(io::SensorFrame<kJoints>& frame) {
-    constexpr std::uint32_t kOurFlags = io::kFaultJointStale | io::kFaultJointReported | io::kFaultBusError;
+    constexpr std::uint32_t kOurFlags =
+        io::kFaultJointStale | io::kFaultJointReported | io::kFaultBusError | io::kFaultJointVelocitySaturated;
     frame.fault_flags &= ~kOurFlags;
     if (state_ != MotorBusState::kActive && state_ != MotorBusState::kFault) {
       markAllStale(frame);
@@ -274,6 +296,8 @@ class MotorBus {
         flags |= io::kFaultJointReported;
         any_reported = true;
       }
+      // Only this tick's reply says anything about the velocity now; a stale joint keeps no saturation flag.
+      if (fresh[j] && velocity_saturated_[j]) flags |= io::kFaultJointVelocitySaturated;
       frame.joint_position[row] = joint_position_[j];
       frame.joint_velocity[row] = joint_velocity_[j];
       frame.joint_torque[row] = joint_torque_[j];
@@ -400,6 +424,8 @@ class MotorBus {
       joint_position_[j] = jointPositionFromMotor(m, reply.position);
       joint_velocity_[j] = jointVelocityFromMotor(m, reply.velocity);
       joint_torque_[j] = jointTorqueFromMotor(m, reply.torque);
+      velocity_saturated_[j] = reply.velocity_saturated;
+      if (reply.velocity_saturated) ++diagnostics_.velocity_saturated[j];
       if (reply.has_status) {
         diagnostics_.temperature[j] = reply.temperature;
         diagnostics_.error_code[j] = reply.error_code;
@@ -408,6 +434,7 @@ class MotorBus {
       }
       has_reply_[j] = true;
       ++diagnostics_.replies_received;
+      ++diagnostics_.replies[j];
       return static_cast<int>(j);
     }
     diagnostics_.last_codec_error = CodecError::kUnknownId;
@@ -445,6 +472,7 @@ class MotorBus {
   std::array<double, static_cast<std::size_t>(kJoints)> joint_velocity_{};
   std::array<double, static_cast<std::size_t>(kJoints)> joint_torque_{};
   std::array<bool, static_cast<std::size_t>(kJoints)> has_reply_{};
+  std::array<bool, static_cast<std::size_t>(kJoints)> velocity_saturated_{};  // of each motor's newest reply
   MotorBusDiagnostics<kJoints> diagnostics_;
 };
 

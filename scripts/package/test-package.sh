@@ -75,6 +75,7 @@ for line in LimitRTPRIO=90 LimitMEMLOCK=infinity "CPUAffinity=1 2" Restart=no Lo
   check "unit has $line" grep -qx "$line" "$unit"
 done
 check "can unit sets 1 Mbit/s" grep -q 'bitrate 1000000' "$work/x/lib/systemd/system/rmpwbc-can@.service"
+check "can unit restarts a bus-off controller after 100 ms (the firmware's retried off sequence needs the bus back)" grep -q 'restart-ms 100' "$work/x/lib/systemd/system/rmpwbc-can@.service"
 check "conffiles are the files under /etc" \
   diff <(sort "$work/control/conffiles") <(grep '^/etc/.*[^/]$' "$work/contents" | sort)
 check "installed robot configuration names /etc/rmpwbc/pat.cfg" \

@@ -162,8 +162,9 @@ const std::vector<FaultClassInfo>& faultClasses() {
        "keeps the newest)",
        false, FaultReason::kNone, "Hil.late-replies"},
       {FaultClass::kBusOff, "bus-off", "CAN bus off (every send and receive fails)", true, FaultReason::kSensorFault,
-       "Hil.bus-off (the controller's CAN_ERR_BUSOFF error frame), Hil.can-closed (the interface gone): the firmware "
-       "stops, bus error"},
+       "Hil.bus-off (the controller's CAN_ERR_BUSOFF error frame), Hil.bus-off-retry (off for 0.5 s: frames lost, "
+       "no replies), Hil.can-closed (the interface gone): the firmware stops, bus error, and retries zero torque and "
+       "exit motor mode every 100 ms until every motor has answered (OFF) or the operator's off"},
       {FaultClass::kCorruptAndForeignFrames, "corrupt-frames",
        "every tick a 3-byte frame, an 8-byte garbage frame and a frame from unknown id 0x7E", false,
        FaultReason::kNone, "Hil.bad-frames"},
@@ -193,8 +194,9 @@ const std::vector<FaultClassInfo>& faultClasses() {
        FaultReason::kJointPositionLimit, "Hil.encoder-slip"},
       {FaultClass::kJointVelocityLimit, "joint-velocity-limit", "left abduction velocity reads 200 rad/s", true,
        FaultReason::kJointVelocityLimit,
-       "not injectable from outside: the fastest velocity an MIT reply can encode (AK60-6 50 rad/s, AK80-9 "
-       "25.64 rad/s, 16.5 rad/s at the knee) is below every joint's limit (1.5 x URDF: 67.5, 33.75, 21.7 rad/s)"},
+       "Hil.joint-velocity-limit (the left abduction's velocity at its full-scale code: 50 rad/s decoded, below the "
+       "67.5 rad/s limit, which no MIT reply can exceed (AK80-9 25.64, 16.5 rad/s at the knee); the driver flags the "
+       "saturated reading and the supervisor stops after 5 saturated ticks: joint velocity limit)"},
       {FaultClass::kTorqueSaturation, "torque-saturation", "left hip reports its effort limit continuously", true,
        FaultReason::kTorqueSaturation, "Hil.torque-limit (the reply's torque at its full-scale code, 18 N m)"},
   };

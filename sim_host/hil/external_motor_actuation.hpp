@@ -157,6 +157,12 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
     }
     return false;
   }
+  // A bus-off controller: while on, every frame the program sends is lost (the motors never see it and keep their
+  // last command) and, as no motor was addressed, no reply goes back. The lockstep SYNC still passes: it is the
+  // simulator's clock, not a frame on the emulated bus.
+  void setBusOff(bool off) { bus_off_ = off; }
+  [[nodiscard]] std::uint64_t framesLost() const { return frames_lost_; }
+
   // Frames sent as they are (bad-frame injection), before the replies.
   void sendRaw(const hal::can::CanFrame& frame) { transport_.send(frame); }
 
@@ -191,6 +197,10 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
   }
 
   void take(const hal::can::CanFrame& frame) {
+    if (bus_off_) {
+      ++frames_lost_;
+      return;
+    }
     ++frames_;
     account(frame);
     motors_->dispatch(frame);
@@ -235,6 +245,8 @@ class ExternalMotorActuation final : public JointActuation<kJoints> {
 
   std::array<bool, static_cast<std::size_t>(kJoints)> absent_{};
   bool watching_ = false;
+  bool bus_off_ = false;
+  std::uint64_t frames_lost_ = 0;
   BusAccount account_{};
   std::uint64_t frames_ = 0;
   std::uint64_t syncs_ = 0;

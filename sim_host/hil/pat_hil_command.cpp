@@ -30,7 +30,9 @@ constexpr const char* kHilUsage =
     "                              frames:<id> corrupt/short/unknown-id frames, late:<id> replies late every 2nd\n"
     "                              period, encoder-slip:<id> position +3 rad, full-scale:<id> every reply field at\n"
     "                              full scale, torque-limit:<id> torque at full scale, error-code:<id> 8-byte reply\n"
-    "                              with error code 3, bus-off (one error frame), can-closed (the CAN end closed),\n"
+    "                              with error code 3, velocity-full-scale:<id> velocity at full scale, bus-off\n"
+    "                              (one error frame), bus-off-for:<ms> (off that long: frames lost, no replies),\n"
+    "                              can-closed (the CAN end closed),\n"
     "                              imu silent, imu-checksum, imu-frozen, imu-nan (gyro x), imu-accel-bias\n"
     "                              (+150 m/s^2 x), mocap silent, mocap-nan\n"
     "  --absent-motor <id>         a motor that never answers (pat-firmware must refuse to start)\n"
@@ -89,7 +91,14 @@ HilFault parseFault(const std::string& text) {
                    {"encoder-slip:", HilFaultKind::kEncoderSlip},
                    {"full-scale:", HilFaultKind::kFullScale},
                    {"torque-limit:", HilFaultKind::kTorqueAtLimit},
-                   {"error-code:", HilFaultKind::kErrorCode}};
+                   {"error-code:", HilFaultKind::kErrorCode},
+                   {"velocity-full-scale:", HilFaultKind::kVelocityFullScale}};
+  const std::string bus_off_for = "bus-off-for:";
+  if (what.rfind(bus_off_for, 0) == 0) {
+    f.kind = HilFaultKind::kBusOffFor;
+    f.duration_ms = static_cast<int>(integer("--fault", what.substr(bus_off_for.size()), 1, 60'000));
+    return f;
+  }
   for (const auto& p : plain) {
     if (what == p.name) {
       f.kind = p.kind;
@@ -106,7 +115,7 @@ HilFault parseFault(const std::string& text) {
   }
   fail("--fault: unknown fault '" + what +
        "' (motor:<id>, motors, frames:<id>, late:<id>, encoder-slip:<id>, full-scale:<id>, torque-limit:<id>, "
-       "error-code:<id>, bus-off, can-closed, imu, imu-checksum, imu-frozen, imu-nan, imu-accel-bias, mocap, "
+       "error-code:<id>, velocity-full-scale:<id>, bus-off, bus-off-for:<ms>, can-closed, imu, imu-checksum, imu-frozen, imu-nan, imu-accel-bias, mocap, "
        "mocap-nan)");
   return f;
 }
@@ -200,6 +209,12 @@ int runHilCommand(int argc, char** argv) {
                 static_cast<unsigned long long>(r.zero_torque_commands), static_cast<unsigned long long>(r.other_commands));
     for (std::uint32_t e : r.exits) std::printf(" %u", e);
     std::printf("; commands after exit %llu\n", static_cast<unsigned long long>(r.commands_after_exit));
+    if (r.bus_back_time >= 0.0 || r.frames_lost > 0) {
+      std::printf("  bus off: %llu frames from pat-firmware lost; back at %.3f s; motor mode at the end:",
+                  static_cast<unsigned long long>(r.frames_lost), r.bus_back_time);
+      for (bool on : r.motor_mode_at_end) std::printf(" %d", on ? 1 : 0);
+      std::printf("\n");
+    }
     if (!o.out.empty()) std::printf("  wrote %s/hil.{csv,json}\n", o.out.c_str());
     return r.success() && firmware_stepping ? 0 : 1;
   } catch (const std::exception& e) {

@@ -181,6 +181,7 @@ HilResult runHilServer(const HilOptions& o) {
   bool imu_accel_bias = false;
   bool bus_off_now = false;   // the error frame goes ahead of this period's replies
   bool close_can = false;     // the CAN end is closed instead of answering this period
+  std::int64_t bus_off_until_tick = -1;  // bus-off-for: the bus works again from this tick on (result.ticks)
   bool watching_hold = false; // --no-step: the bus is read back from the end of the hold time
   int bad_frames_id = 0;
   HilFaultKind imu_fault = HilFaultKind::kStopImu;  // kStopImu here: none of the IMU packet faults
@@ -207,6 +208,14 @@ HilResult runHilServer(const HilOptions& o) {
       break;
     }
     ++result.ticks;
+    if (bus_off_until_tick >= 0 && static_cast<std::int64_t>(result.ticks) >= bus_off_until_tick) {
+      // The controller restarts: the frames that follow reach the motors, and what the program sends from here
+      // (the retried off sequence) is read back from the bus.
+      actuation.setBusOff(false);
+      actuation.watch();
+      result.bus_back_time = sim->time();
+      bus_off_until_tick = -1;
+    }
     if (!step_sequence.empty()) {
       // The program took `step` on the tick that just ended: it must have accepted it.
       std::string outcome;
@@ -279,7 +288,17 @@ HilResult runHilServer(const HilOptions& o) {
           case HilFaultKind::kErrorCode:
             actuation.setReplyFault(o.faults[i].motor_id, ReplyFault::kErrorCode, 0.0, kInjectedErrorCode);
             break;
+          case HilFaultKind::kVelocityFullScale:
+            actuation.setReplyFault(o.faults[i].motor_id, ReplyFault::kVelocityFullScale);
+            break;
           case HilFaultKind::kBusOff: bus_off_now = true; break;
+          case HilFaultKind::kBusOffFor:
+            // The error frame first (this period), then frames lost from the next collect on.
+            bus_off_now = true;
+            actuation.setBusOff(true);
+            bus_off_until_tick = static_cast<std::int64_t>(result.ticks) +
+                                 static_cast<std::int64_t>(std::llround(o.faults[i].duration_ms * 1e-3 / dt));
+            break;
           case HilFaultKind::kCanClosed: close_can = true; break;
         }
       }
@@ -362,6 +381,10 @@ HilResult runHilServer(const HilOptions& o) {
   result.other_commands = bus.other_commands;
   result.commands_after_exit = bus.commands_after_exit;
   for (std::size_t j = 0; j < result.exits.size(); ++j) result.exits[j] = bus.exits[j];
+  result.frames_lost = actuation.framesLost();
+  for (std::size_t j = 0; j < result.motor_mode_at_end.size(); ++j) {
+    result.motor_mode_at_end[j] = actuation.motors().motor(static_cast<int>(j)).motorMode();
+  }
   result.simulated_time = released ? std::min(sim->time(), o.duration) : 0.0;
   result.fallen = sim->fall().fallen() && sim->fall().fallTime() <= o.duration;
   result.fall_time = sim->fall().fallTime();

@@ -44,15 +44,22 @@ enum class HilFaultKind : std::uint8_t {
                    //                   in the MIT reply; this is what a reading beyond range looks like)
   kTorqueAtLimit,  // torque-limit:<id> the motor's replies report its torque limit (full-scale code)
   kErrorCode,      // error-code:<id>   the motor answers with the 8-byte reply variant and error code 3
+  kVelocityFullScale,  // velocity-full-scale:<id> the motor's replies carry the velocity's full-scale code (0xFFF):
+                   //                   a reading clamped at +v_max, i.e. "at least this fast"
   kBusOff,         // bus-off           the bus controller goes bus-off: one error frame (CAN_ERR_BUSOFF) ahead of
                    //                   the period's replies, then it restarts at once (restart-ms)
   kCanClosed,      // can-closed        the simulator closes its end of the CAN socket (the interface is gone) and
                    //                   ends the run
+  kBusOffFor,      // bus-off-for:<ms>  the controller goes bus-off and stays off for <ms>: one CAN_ERR_BUSOFF error
+                   //                   frame, then every frame of the program is lost (the motors never see it,
+                   //                   they keep their last command) and no reply comes back; then the bus restarts
+                   //                   (restart-ms) and works again
 };
 
 struct HilFault {
   HilFaultKind kind = HilFaultKind::kSilenceMotor;
   int motor_id = 0;     // kSilenceMotor, kBadFrames, kLateReplies
+  int duration_ms = 0;  // kBusOffFor
   double time = 0.0;    // s after the release (controller time)
 };
 
@@ -93,6 +100,11 @@ struct HilResult {
   // What the program put on the bus after the run (or after its own stop, if it stopped first).
   std::uint64_t damping_commands = 0, zero_torque_commands = 0, other_commands = 0, commands_after_exit = 0;
   std::array<std::uint32_t, 6> exits{};
+  // bus-off-for: when the bus came back (s after the release; -1: never), the program's frames lost while it was
+  // off, and which motors were still in motor mode at the end (what the motors did, not what the program said).
+  double bus_back_time = -1.0;
+  std::uint64_t frames_lost = 0;
+  std::array<bool, 6> motor_mode_at_end{};
   [[nodiscard]] bool success() const { return completed && !fallen && self_collisions == 0; }
 };
 

@@ -22,6 +22,7 @@ enum class ReplyFault : std::uint8_t {
   kFullScale,      // position, velocity and torque at their full-scale codes: the nearest thing to NaN
   kTorqueAtLimit,  // the torque at its full-scale code (the motor's limit): a joint pushing against a stop
   kErrorCode,      // the 8-byte reply variant (temperature, error code) with a non-zero error code
+  kVelocityFullScale,  // the velocity at its full-scale code (+v_max): a joint at or beyond what the motor reports
 };
 
 class ReplyFaultTransport final : public hal::can::CanTransport {
@@ -58,6 +59,10 @@ class ReplyFaultTransport final : public hal::can::CanTransport {
       case ReplyFault::kNone: return;
       case ReplyFault::kFullScale:
         for (std::size_t i = 1; i <= 5; ++i) frame.data[i] = 0xFF;  // p 0xFFFF, v 0xFFF, t 0xFFF
+        return;
+      case ReplyFault::kVelocityFullScale:
+        frame.data[3] = 0xFF;                                              // v[11:4]
+        frame.data[4] = static_cast<std::uint8_t>(frame.data[4] | 0xF0);  // v[3:0]
         return;
       case ReplyFault::kTorqueAtLimit:
         frame.data[4] = static_cast<std::uint8_t>(frame.data[4] | 0x0F);  // t[11:8]

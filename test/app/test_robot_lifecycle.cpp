@@ -56,6 +56,24 @@ TEST(RobotLifecycle, AFaultDampsLatchesItsReasonAndKeepsTheFirst) {
   EXPECT_FALSE(l.faultLatched());
 }
 
+// Leaving DAMPING after a bus fault with what was done about it: the cause stays first and latched, the outcome
+// of the retried off sequence follows it, in the reason and in the transition's history entry.
+TEST(RobotLifecycle, AnOutcomeIsAppendedToTheLatchedCause) {
+  RobotLifecycle l;
+  l.request(OperatorCommand::kHold, 0, false);
+  l.advance(LifecycleState::kEnable, 1, "ok");
+  l.advance(LifecycleState::kHold, 2, "ok");
+  l.fault(3, "bus error");
+  l.advanceWithDetail(LifecycleState::kOff, 300, "all 6 motors confirmed off after 6 attempts");
+  EXPECT_EQ(l.state(), LifecycleState::kOff);
+  EXPECT_STREQ(l.reason(), "bus error; all 6 motors confirmed off after 6 attempts");
+  EXPECT_TRUE(l.faultLatched());
+  const LifecycleTransition& t = l.history()[(l.transitions() - 1) % kLifecycleHistory];
+  EXPECT_EQ(t.from, LifecycleState::kDamping);
+  EXPECT_EQ(t.tick, 300);
+  EXPECT_STREQ(t.reason.data(), "bus error; all 6 motors confirmed off after 6 attempts");
+}
+
 TEST(RobotLifecycle, FaultsWithoutEnabledMotorsGoStraightOff) {
   RobotLifecycle l;
   l.request(OperatorCommand::kHold, 0, false);
@@ -102,10 +120,13 @@ TEST(RobotConfig, TheShippedConfigurationsAreValidAndSayWhatTheRobotNeeds) {
   EXPECT_TRUE(robot.realtime_required);
   EXPECT_TRUE(robot.mpc_thread);
   EXPECT_LT(robot.mpc_priority, robot.control_priority);
+  // After a bus fault the off sequence is retried every 100 ms (hal/motor/safe_off_recovery.hpp says why).
+  EXPECT_EQ(robot.safe_off_retry_ms, 100);
   const RobotConfig hil = parseRobotConfig(shippedRobotConfig("pat-robot-hil.cfg"),
                                            std::string(RMPWBC_SOURCE_DIR) + "/firmware/app/config/pat-robot-hil.cfg");
   EXPECT_EQ(hil.can_kind, CanKind::kUnix);
   EXPECT_EQ(hil.loop_mode, LoopMode::kLockstep);
+  EXPECT_EQ(hil.safe_off_retry_ms, robot.safe_off_retry_ms);  // Hil.bus-off-retry runs the robot's retry rate
   // The same robot: the joint mapping and the hold posture are the robot's, whatever drives it.
   for (std::size_t j = 0; j < robot.joints.size(); ++j) {
     EXPECT_EQ(robot.joints[j].motor_id, hil.joints[j].motor_id);
@@ -140,6 +161,23 @@ TEST(RobotConfig, EveryKeyIsRequired) {
     }
   }
   EXPECT_GT(keys, 50);
+}
+
+// The retry period of the off sequence: faster than 10 ms only fills a bus-off controller's queue, slower than
+// 1 s leaves a motor on its last command too long after the bus is back.
+TEST(RobotConfig, TheSafeOffRetryPeriodIsBounded) {
+  const std::string text = shippedRobotConfig("pat-robot.cfg");
+  const std::string key = "safe_off_retry_ms = 100";
+  const auto at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  for (const char* value : {"9", "1001"}) {
+    std::string bad = text;
+    bad.replace(at, key.size(), std::string("safe_off_retry_ms = ") + value);
+    EXPECT_THROW(parseRobotConfig(bad, "robot.cfg"), rmpwbc::config::ConfigError) << value;
+  }
+  std::string fast = text;
+  fast.replace(at, key.size(), "safe_off_retry_ms = 10");
+  EXPECT_EQ(parseRobotConfig(fast, "robot.cfg").safe_off_retry_ms, 10);
 }
 
 }  // namespace

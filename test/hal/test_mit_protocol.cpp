@@ -170,6 +170,30 @@ TEST(MitProtocol, ValuesBeyondTheRangeAreClampedBeforePacking) {
   }
 }
 
+// Only the two end codes of the velocity field are a clamped ("at least this fast") reading; every other code,
+// including the one just inside, is an ordinary value.
+TEST(MitProtocol, AVelocityAtEitherFullScaleCodeIsFlaggedSaturated) {
+  const MitRanges& r = mitRanges(MotorType::kAk80_9);
+  const struct {
+    std::uint32_t code;
+    bool saturated;
+  } cases[] = {{0, true}, {1, false}, {2048, false}, {4094, false}, {4095, true}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.code);
+    CanFrame frame;
+    frame.id = 0;
+    frame.dlc = 6;
+    frame.data = {2, 0x80, 0x00, static_cast<std::uint8_t>(c.code >> 4), static_cast<std::uint8_t>((c.code & 0xF) << 4 | 0x8),
+                  0x00, 0, 0};
+    MitReply reply;
+    ASSERT_EQ(unpackReply(frame, r, reply), CodecError::kNone);
+    EXPECT_EQ(reply.velocity_saturated, c.saturated);
+    if (c.saturated) {
+      EXPECT_NEAR(std::abs(reply.velocity), r.v_max, 1e-9);
+    }
+  }
+}
+
 TEST(MitProtocol, ZeroTorqueCommandHasZeroGainsAndNearZeroTorque) {
   for (MotorType type : kAllTypes) {
     const MitRanges& r = mitRanges(type);

@@ -6,7 +6,8 @@
 # scenarios: stepping | push-baseline | push-proposed | push-no-avoidance | missing-motor | sigterm |
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
 #            mocap-nan | config-errors | mcap-log | all-motors-silent | motor-error-code | bus-off | can-closed |
-#            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun
+#            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun | bus-off-retry |
+#            joint-velocity-limit
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
 build=$1 src=$2 scenario=$3
@@ -260,7 +261,7 @@ case $scenario in
     echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
     check "damping then one exit-motor-mode frame per motor: $line"
     ;;
-  all-motors-silent|motor-error-code|bus-off|joint-full-scale|imu-nan|encoder-slip|torque-limit)
+  all-motors-silent|motor-error-code|bus-off|joint-full-scale|imu-nan|encoder-slip|torque-limit|joint-velocity-limit)
     # Faults the firmware must stop for, injected at 1.5 s: in the left swing of the shipped gait (1.439-1.685 s),
     # the phase the in-process table's rows are injected in.
     make_configs 100 "$src/sim_host/config/pat.cfg"
@@ -272,15 +273,22 @@ case $scenario in
       imu-nan) fault=imu-nan; reason="IMU stale" ;;  # the parser rejects the packet: no valid sample
       encoder-slip) fault=encoder-slip:3; reason="controller safety stop: joint position limit" ;;
       torque-limit) fault=torque-limit:2; reason="controller safety stop: sustained torque saturation" ;;
+      # Motor 1, the left abduction's AK60-6: its velocity field at full scale decodes to 50 rad/s, inside the
+      # joint's 67.5 rad/s limit; the driver's saturation flag is what trips.
+      joint-velocity-limit) fault=velocity-full-scale:1; reason="controller safety stop: joint velocity limit" ;;
     esac
     start --duration 3 --fault "$fault@1.5"; finish
     cat "$work/sim.out"
-    if [ "$scenario" = bus-off ]; then check_stop "$reason" OFF; else check_stop "$reason"; fi
+    check_stop "$reason"
     count() { sed -n "s/^$1: \([0-9]*\).*/\1/p" "$work/fw.out" | tail -n 1; }
     case $scenario in
       bus-off)
-        # The firmware does not damp on a failed bus (it cannot command): it sends its best-effort off sequence
-        # (zero torque, exit motor mode) to every motor at once and goes OFF.
+        # The firmware does not damp on a failed bus (it cannot command): it sends the off sequence (zero torque,
+        # exit motor mode) to every motor at once and, this bus being back at once, goes OFF on the next tick,
+        # when every motor has answered it (Hil.bus-off-retry: a bus that stays off).
+        grep -q "lifecycle: .*DAMPING -> OFF (bus error; all 6 motors confirmed off after 1 attempt)" "$work/fw.out" ||
+          fail "no 'confirmed off after 1 attempt': $(grep lifecycle: "$work/fw.out" | tail -n 1)"
+        check "DAMPING -> OFF (bus error; all 6 motors confirmed off after 1 attempt)"
         errors=$(count transport_errors)
         [ "${errors:-0}" -ge 1 ] || fail "no transport error counted"
         # fault_flags (column 4) of the last tick log row: kFaultBusError (0x40) from the error frame.
@@ -309,6 +317,17 @@ case $scenario in
         delay=$(( stop - $(fault_tick 1.5) ))
         [ "$delay" -ge 99 ] && [ "$delay" -le 104 ] || fail "stopped $delay ticks after the fault (expected 101 +- 2)"
         check "stopped $delay ticks (2 ms each) after the torque reached its limit: after the 0.2 s tolerance" ;;
+      joint-velocity-limit)
+        # Column qd0 (left abduction velocity) and fault_flags of the tick log's first DAMPING row: the decoded
+        # 50 rad/s and the saturation flag 0x200. The stop comes after the supervisor's tolerance (5 ticks).
+        row=$(awk -F, 'NR > 2 && $3 == "DAMPING" { print $14, $4; exit }' "$work/pat-firmware.csv")
+        qd=${row% *}; flags=${row#* }
+        [ "$qd" = 50 ] || fail "the tick log's left abduction velocity at the stop is '$qd' (expected 50)"
+        [ $(( flags & 512 )) -ne 0 ] || fail "the tick log's fault_flags $flags lack the velocity saturation bit 0x200"
+        stop=$(sed -n 's/^lifecycle: tick \([0-9]*\): STEP -> DAMPING.*/\1/p' "$work/fw.out")
+        delay=$(( stop - $(fault_tick 1.5) ))
+        [ "$delay" -ge 4 ] && [ "$delay" -le 9 ] || fail "stopped $delay ticks after the fault (expected 6 +- 2)"
+        check "the firmware decoded left abduction qd = $qd rad/s (below its 67.5 rad/s limit) flagged saturated (fault_flags $flags); stopped $delay ticks after the fault" ;;
       imu-nan)
         rejected=$(sed -n 's/^imu_packets: [0-9]* (rejected \([0-9]*\))/\1/p' "$work/fw.out" | tail -n 1)
         [ "${rejected:-0}" -ge 5 ] || fail "IMU packets rejected: ${rejected:-none}"
@@ -323,16 +342,84 @@ case $scenario in
     wait "$sim_pid"
     cat "$work/sim.out"
     grep -q "error: the CAN socket was closed" "$work/sim.out" || fail "pat-sim hil did not close its CAN end"
+    # The bus never comes back: the firmware keeps retrying the off sequence (every send fails), stays in
+    # DAMPING with the fault latched and says so, until the operator's `off` ends it.
+    for _ in $(seq 200); do
+      status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
+      attempts=$(echo "$status" | sed -n 's/^safe_off: retrying (attempts \([0-9]*\),.*/\1/p')
+      [ "${attempts:-0}" -ge 3 ] && break; sleep 0.05
+    done
+    [ "${attempts:-0}" -ge 3 ] || fail "no retried off sequence in pat-ctl status: $(echo "$status" | grep -E '^(state|safe_off)')"
+    echo "$status" | grep -q "^state: DAMPING" && echo "$status" | grep -q "^fault_latched: yes" &&
+      echo "$status" | grep -q "^reason: bus error" || fail "pat-ctl status while retrying: $(echo "$status" | head -n 3)"
+    echo "$status" | grep -q "^safe_off: retrying (attempts [0-9]*, motors confirmed off 0/6)" || fail "safe_off line: $status"
+    errors=$(echo "$status" | sed -n 's/^transport_errors: \([0-9]*\)/\1/p')
+    [ "${errors:-0}" -ge $(( attempts * 12 )) ] || fail "transport_errors $errors for $attempts attempts of 12 frames"
+    check "pat-ctl status: DAMPING (bus error, latched), safe_off retrying, $attempts attempts, transport_errors $errors"
+    grep -q "lifecycle: .*STEP -> DAMPING (bus error" "$work/fw.out" || fail "no STEP -> DAMPING (bus error)"
+    grep -q "lifecycle: .*DAMPING -> OFF" "$work/fw.out" && fail "went OFF with the motors not confirmed off"
+    "$ctl" --socket "$work/operator.sock" off > /dev/null 2>&1 || fail "pat-ctl off refused"
     for _ in $(seq 100); do grep -q "DAMPING -> OFF" "$work/fw.out" && break; sleep 0.05; done
     status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
     kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
-    check_stop "bus error" OFF
-    echo "$status" | grep -q "^state: OFF" || fail "pat-ctl status after the loss: $(echo "$status" | head -n 2)"
-    errors=$(echo "$status" | sed -n 's/^transport_errors: \([0-9]*\)/\1/p')
-    [ "${errors:-0}" -ge 1 ] || fail "no transport error counted: $status"
-    check "pat-ctl status: state OFF, transport_errors $errors"
+    grep -q "lifecycle: .*DAMPING -> OFF (operator: off)" "$work/fw.out" || fail "the operator's off did not end it: $(grep lifecycle: "$work/fw.out" | tail -n 1)"
+    echo "$status" | grep -q "^state: OFF" && echo "$status" | grep -q "^fault_latched: yes" &&
+      echo "$status" | grep -q "^safe_off: abandoned (attempts [0-9]*, motors confirmed off 0/6)" ||
+      fail "pat-ctl status after off: $(echo "$status" | grep -E '^(state|fault_latched|safe_off)')"
+    check "pat-ctl off: DAMPING -> OFF (operator: off), fault still latched, safe_off abandoned with 0/6 confirmed"
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
     check "pat-firmware still answered its operator and exited 0 on SIGTERM"
+    ;;
+  bus-off-retry)
+    # The bus goes off for 0.5 s at 1.5 s of stepping (pat-sim's bus-off-for: one CAN_ERR_BUSOFF error frame,
+    # then every frame the firmware sends is lost and no reply comes, as from a controller that stays bus-off and
+    # whose kernel restarts it after restart-ms), then works again. The firmware retries the off sequence every
+    # can.safe_off_retry_ms (100 ms) and goes OFF only once every motor has answered it.
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    start --duration 3 --fault bus-off-for:500@1.5
+    wait "$sim_pid"
+    cat "$work/sim.out"
+    for _ in $(seq 100); do grep -q "DAMPING -> OFF" "$work/fw.out" && break; sleep 0.05; done
+    status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
+    kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
+    check_stop "bus error"
+    line=$(grep -m 1 "lifecycle: .*DAMPING -> OFF (bus error; all 6 motors confirmed off after " "$work/fw.out") ||
+      fail "no DAMPING -> OFF with the motors confirmed off: $(grep lifecycle: "$work/fw.out" | tail -n 1)"
+    attempts=$(echo "$line" | sed -n 's/.*confirmed off after \([0-9]*\) attempts)$/\1/p')
+    # Attempts at 0, 100, ..., 500 ms after the fault: five into the dead bus, the sixth (or, at the boundary,
+    # the seventh) after it is back.
+    [ "${attempts:-0}" -ge 6 ] && [ "${attempts:-0}" -le 7 ] || fail "confirmed after '$attempts' attempts (expected 6 or 7): $line"
+    fault=$(sed -n 's/^lifecycle: tick \([0-9]*\): STEP -> DAMPING.*/\1/p' "$work/fw.out")
+    off=$(echo "$line" | sed -n 's/^lifecycle: tick \([0-9]*\):.*/\1/p')
+    # 0.5 s is 250 ticks; after the bus is back the next attempt comes within one period (50 ticks), answered
+    # on the tick after it.
+    [ $(( off - fault )) -ge 250 ] && [ $(( off - fault )) -le 302 ] || fail "OFF $(( off - fault )) ticks after the fault (expected 250..302)"
+    check "$line: $(( off - fault )) ticks after the fault"
+    # The tick log: DAMPING with safe_off retrying from the fault to the confirmation, attempts counting up by one
+    # per 50 ticks; the last row confirmed.
+    log=$(awk -F, 'NR == 2 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+                   NR > 2 && $(c["safe_off"]) == "retrying" { n++; if ($3 != "DAMPING") bad++; a = $(c["safe_off_attempts"]) }
+                   NR > 2 { last = $(c["safe_off"]) " " $(c["safe_off_attempts"]) " " $(c["safe_off_confirmed"]) }
+                   END { printf "%d %d %d %s", n, bad, a, last }' "$work/pat-firmware.csv")
+    set -- $log
+    [ "$1" -ge 250 ] && [ "$2" -eq 0 ] && [ "$4" = confirmed ] && [ "$5" = "$attempts" ] && [ "$6" = 6 ] ||
+      fail "tick log: retrying rows $1 (not DAMPING $2), last attempts while retrying $3, last row '$4 $5 $6'"
+    check "tick log: $1 DAMPING rows with safe_off retrying (attempts up to $3), then confirmed, $5 attempts, 6/6 motors"
+    echo "$status" | grep -q "^state: OFF" && echo "$status" | grep -q "^fault_latched: yes" &&
+      echo "$status" | grep -q "^safe_off: confirmed (attempts $attempts, motors confirmed off 6/6)" ||
+      fail "pat-ctl status: $(echo "$status" | grep -E '^(state|reason|fault_latched|safe_off)')"
+    check "pat-ctl status: OFF, fault latched, $(echo "$status" | grep '^safe_off:')"
+    # What the simulator saw: frames lost while the bus was off (at least the five attempts of 12 frames), and,
+    # from the moment it was back, zero torque and one exit-motor-mode frame per motor, nothing after; every
+    # emulated motor out of motor mode at the end.
+    lost=$(sed -n 's/^  bus off: \([0-9]*\) frames from pat-firmware lost.*/\1/p' "$work/sim.out")
+    [ "${lost:-0}" -ge 60 ] || fail "frames lost while off: '${lost}' (expected at least 5 x 12)"
+    grep -q "bus off: .* motor mode at the end: 0 0 0 0 0 0$" "$work/sim.out" || fail "a motor still in motor mode: $(grep 'bus off:' "$work/sim.out")"
+    line=$(grep "on the bus after the run" "$work/sim.out")
+    echo "$line" | grep -q "damping commands 0, zero-torque 6, other 0; exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" ||
+      fail "after the bus came back, not zero torque then one exit per motor: $line"
+    check "pat-sim: $lost frames lost while off; after the bus was back zero torque and one exit per motor, every motor out of motor mode"
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
     ;;
   imu-accel-bias)
     # Estimator divergence from outside: the only estimator input a sensor can push is the IMU's; a bias inside

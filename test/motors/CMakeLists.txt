@@ -7,3 +7,5 @@ rmpwbc_add_benchmark(bench_motor_bus SOURCES bench_motor_bus.cpp LIBS rmpwbc::si
 rmpwbc_add_test(test_motor_emulator SOURCES test_motor_emulator.cpp
                 LIBS rmpwbc::sim_motors rmpwbc::hal_motor rmpwbc::hal_imu rmpwbc::motor_emulator_options
                 LABELS motors)
+rmpwbc_add_test(test_safe_off_recovery SOURCES test_safe_off_recovery.cpp LIBS rmpwbc::sim_motors rmpwbc::hal_motor
+                LABELS motors)

@@ -244,6 +244,41 @@ TEST(MotorBus, AReportedErrorCodeFlagsTheJoint) {
   EXPECT_EQ(pat.driver.diagnostics().temperature[5], settings.temperature);
 }
 
+// A reply whose velocity field sits at its full-scale code (either end) is a clamped reading: the joint is
+// flagged (the supervisor takes a sustained one as the velocity limit) and the motor's counter grows; the next
+// ordinary reply clears the flag.
+TEST(MotorBus, AVelocityAtFullScaleFlagsTheJoint) {
+  PatBus pat;
+  ASSERT_EQ(pat.driver.configure(), MotorBusStatus::kOk);
+  ASSERT_EQ(pat.driver.activate(), MotorBusStatus::kOk);
+  pat.exchange();
+  ASSERT_EQ(pat.driver.read(pat.sensors), MotorBusStatus::kOk);
+  EXPECT_EQ(pat.sensors.fault_flags & io::kFaultJointVelocitySaturated, 0u);
+  for (const double motor_velocity : {1e3, -1e3}) {  // clamped to +v_max / -v_max by packReply: codes 0xFFF / 0
+    SCOPED_TRACE(motor_velocity);
+    ASSERT_EQ(pat.driver.write(pat.commands), MotorBusStatus::kOk);  // every motor answers its command
+    pat.exchange();
+    const JointMotorMap m = patJointMapping()[0];
+    MitReply reply;
+    reply.motor_id = static_cast<std::uint8_t>(m.motor_id);
+    reply.position = 0.1;
+    reply.velocity = motor_velocity;
+    CanFrame frame;
+    ASSERT_EQ(packReply(reply, mitRanges(m.type), frame), CodecError::kNone);
+    ASSERT_TRUE(pat.bus.device().send(frame) == rmpwbc::hal::can::CanStatus::kOk);  // after the motor's own reply
+    ASSERT_EQ(pat.driver.read(pat.sensors), MotorBusStatus::kOk);
+    EXPECT_EQ(pat.sensors.joint_fault[0] & io::kFaultJointVelocitySaturated, io::kFaultJointVelocitySaturated);
+    EXPECT_EQ(pat.sensors.fault_flags & io::kFaultJointVelocitySaturated, io::kFaultJointVelocitySaturated);
+    EXPECT_EQ(pat.sensors.joint_fault[1] & io::kFaultJointVelocitySaturated, 0u);
+    EXPECT_NEAR(std::abs(pat.sensors.joint_velocity[0]), 50.0, 1e-9);  // AK60-6 v_max, ratio 1 at the output
+  }
+  EXPECT_EQ(pat.driver.diagnostics().velocity_saturated[0], 2u);
+  ASSERT_EQ(pat.driver.write(pat.commands), MotorBusStatus::kOk);
+  pat.exchange();
+  ASSERT_EQ(pat.driver.read(pat.sensors), MotorBusStatus::kOk);
+  EXPECT_EQ(pat.sensors.fault_flags & io::kFaultJointVelocitySaturated, 0u);
+}
+
 TEST(MotorBus, ForeignAndMalformedFramesAreCountedAndIgnored) {
   PatBus pat;
   ASSERT_EQ(pat.driver.configure(), MotorBusStatus::kOk);

@@ -473,8 +473,10 @@ void PatRobot::actDamping(bool is_stop) {
 // every motor has answered it (hal/motor/safe_off_recovery.hpp), the robot staying in DAMPING with the fault
 // latched; then OFF. The operator's `off` or a shutdown ends it earlier, saying so.
 void PatRobot::actSafeOff() {
-  if (!safe_off_.retrying()) safe_off_.start();
-  for (auto& j : commands_out_.joints) j = io::JointCommand{};  // what is sent: zero torque (logged as such)
+  if (!safe_off_.retrying()) {
+    safe_off_.start();
+    commands_out_.joints.fill(io::JointCommand{});  // what is sent: zero torque (the tick log shows it)
+  }
   if (safe_off_.update(*bus_) == hal::motor::SafeOffPhase::kConfirmed) {
     closeBus();
     std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "all %d motors confirmed off after %u attempt%s",

@@ -127,7 +127,8 @@ class RobotLifecycle {
   // ("bus error; all 6 motors confirmed off after 6 attempts"): the cause stays first, the outcome is visible.
   void advanceWithDetail(LifecycleState next, std::int64_t tick, const char* detail) {
     std::array<char, kReasonSize> text{};
-    std::snprintf(text.data(), text.size(), "%s; %s", reason_.data(), detail);
+    // A cause and detail longer than the buffer are cut (the cause first, so it survives).
+    if (std::snprintf(text.data(), text.size(), "%s; %s", reason_.data(), detail) < 0) text[0] = '\0';
     enter(next, tick, text.data());
   }
 

@@ -291,8 +291,10 @@ case $scenario in
         check "DAMPING -> OFF (bus error; all 6 motors confirmed off after 1 attempt)"
         errors=$(count transport_errors)
         [ "${errors:-0}" -ge 1 ] || fail "no transport error counted"
-        # fault_flags (column 4) of the last tick log row: kFaultBusError (0x40) from the error frame.
-        flags=$(awk -F, 'NR > 2 { f = $4 } END { print f + 0 }' "$work/pat-firmware.csv")
+        # fault_flags (column 4) of the fault tick's row: kFaultBusError (0x40) from the error frame (the next
+        # tick's read, with the bus back, clears it: the flag says what this tick saw, the lifecycle latches it).
+        tick=$(sed -n 's/^lifecycle: tick \([0-9]*\): STEP -> DAMPING.*/\1/p' "$work/fw.out")
+        flags=$(awk -F, -v t="$tick" '$1 == t { print $4 + 0 }' "$work/pat-firmware.csv")
         [ $(( flags & 64 )) -ne 0 ] || fail "the tick log's fault_flags $flags lack the bus error bit 0x40"
         line=$(grep "on the bus after the run" "$work/sim.out")
         # (the count starts at `step`: "other" holds the stepping commands before the fault)

@@ -22,11 +22,13 @@ PACKAGE_MARCH ?= x86-64-v3
 FUZZ_SECONDS ?= 60
 # Sanitizer builds at -O1 (a fraction of -O0's run time, still precise reports).
 SANITIZER_FLAGS := -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1 -fno-omit-frame-pointer"
-# ThreadSanitizer runs over the tests that start threads: sweep workers and parallel ODE worlds, and pat-firmware's
-# threads: the MPC thread with its lock-free rings in the closed loop (test_mpc_worker), the SPSC ring and the
-# lockstep transport across threads (test_process_transports).
-TSAN_TESTS ?= test_push_sweep test_sim_world test_mpc_worker test_process_transports
-TSAN_PATTERN ?= PushSweep|Thread|Parallel|MpcWorker|SpscRing|LockstepTransport
+# ThreadSanitizer runs over the tests that start threads: sweep workers of Pat and Mini Cheetah (of Pat's, one
+# TinyPushSweep test: the others share its fixture's threaded run, which each test process would repeat), parallel
+# ODE worlds, and pat-firmware's threads: the MPC thread with its lock-free rings in the closed loop
+# (test_mpc_worker), the SPSC ring and the lockstep transport across threads (test_process_transports).
+TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_sim_world test_sim_stand test_mpc_worker \
+              test_process_transports
+TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport
 
 .PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep sweep hil \
         bench-firmware kernel-test package package-test deploy

@@ -48,10 +48,6 @@ struct SafetyLimits {
   double joint_position_margin = 0.05;  // rad beyond the URDF limits before it is a fault (sensor noise, overshoot)
   double saturation_fraction = 0.98;    // of the effort limit counts as saturated
   int max_saturation_ticks = 100;       // consecutive saturated ticks tolerated (0.2 s: longer than a touchdown)
-  // Consecutive ticks with some joint's velocity reading at the MIT reply's full-scale code tolerated (10 ms, as
-  // for a faulty sensor): one such sample can be a spike of the motor's velocity estimate; a sustained one is a
-  // joint at or beyond what its motor can report, or a broken reading, and is taken as the velocity limit.
-  int max_velocity_saturation_ticks = 5;
 };
 
 // What the supervisor looks at besides the raw frames: the estimator's and the gait's view of the robot.
@@ -75,7 +71,6 @@ struct SafetyStatus {
   int sensor_fault_ticks = 0;
   int controller_fault_ticks = 0;
   int saturation_ticks = 0;
-  int velocity_saturation_ticks = 0;
   std::uint32_t sensor_flags = 0;  // the fault bits of the tick that tripped (or of the last tick while running)
 };
 
@@ -124,22 +119,10 @@ class SafetySupervisor {
     if (status_.sensor_fault_ticks > limits_.max_sensor_fault_ticks) return FaultReason::kSensorFault;
     status_.controller_fault_ticks = inputs.controller_ok ? 0 : status_.controller_fault_ticks + 1;
     if (status_.controller_fault_ticks > limits_.max_controller_fault_ticks) return FaultReason::kControllerFault;
-    // The velocity limits (1.5 x URDF: 67.5, 33.75, 21.7 rad/s) lie above the fastest velocity an MIT reply can
-    // carry at these joints (the motors' +-v_max through the gear and belt: 50, 25.64, 16.5 rad/s), so on the
-    // robot a decoded velocity can never exceed them: a reply clamped at full scale reads exactly +-v_max and says
-    // only "at least this fast". Lowering the limits into the encodable range would make a clamped reading trip
-    // them only by accident of where a limit sits, and trip on true readings near it. What can be seen is the saturation itself: the driver flags a reply whose velocity
-    // field sits at its full-scale code (kFaultJointVelocitySaturated), and a sustained one counts as the limit.
-    // Checked with the sensor faults, ahead of the estimator: the estimator integrates that velocity, and the
-    // cause, not its consequence, is the reason to report.
-    bool velocity_saturated = false;
-    for (int j = 0; j < kJoints; ++j) {
-      velocity_saturated = velocity_saturated || (sensors.joint_fault[j] & io::kFaultJointVelocitySaturated) != 0;
-    }
-    status_.velocity_saturation_ticks = velocity_saturated ? status_.velocity_saturation_ticks + 1 : 0;
-    if (status_.velocity_saturation_ticks > limits_.max_velocity_saturation_ticks) {
-      return FaultReason::kJointVelocityLimit;
-    }
+    // A velocity reading at the MIT reply's full-scale code (the driver's kFaultJointVelocitySaturated: the joint
+    // is at least that fast) is recorded, not a stop: in the simulator's recoverable 30 N pushes a swing knee
+    // reaches its motor's reportable speed (16.5 rad/s) for more than 10 ms, and stopping there made Pat fall.
+    // How long a saturated reading may last before it is a fault is open (issue 18).
     // NaN compares false everywhere, so each limit is written to fail on NaN as well.
     if (!inputs.estimate_finite || !(inputs.base_speed <= limits_.max_base_speed)) {
       return FaultReason::kEstimatorDivergence;

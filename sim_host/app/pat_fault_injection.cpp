@@ -194,9 +194,9 @@ const std::vector<FaultClassInfo>& faultClasses() {
        FaultReason::kJointPositionLimit, "Hil.encoder-slip"},
       {FaultClass::kJointVelocityLimit, "joint-velocity-limit", "left abduction velocity reads 200 rad/s", true,
        FaultReason::kJointVelocityLimit,
-       "Hil.joint-velocity-limit (the left abduction's velocity at its full-scale code: 50 rad/s decoded, below the "
-       "67.5 rad/s limit, which no MIT reply can exceed (AK80-9 25.64, 16.5 rad/s at the knee); the driver flags the "
-       "saturated reading and the supervisor stops after 5 saturated ticks: joint velocity limit)"},
+       "not injectable from outside: the fastest velocity an MIT reply can encode (AK60-6 50 rad/s, AK80-9 25.64 "
+       "rad/s, 16.5 rad/s at the knee) is below every joint's limit (1.5 x URDF: 67.5, 33.75, 21.7 rad/s); a reply "
+       "at full scale is flagged (0x200), not a stop (see below)"},
       {FaultClass::kTorqueSaturation, "torque-saturation", "left hip reports its effort limit continuously", true,
        FaultReason::kTorqueSaturation, "Hil.torque-limit (the reply's torque at its full-scale code, 18 N m)"},
   };

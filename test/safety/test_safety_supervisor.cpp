@@ -160,32 +160,6 @@ TEST(SafetySupervisor, SustainedTorqueSaturationTrips) {
   EXPECT_EQ(s.status().reason, FaultReason::kTorqueSaturation);
 }
 
-// A velocity reading at the MIT reply's full-scale code decodes to the motor's +-v_max at most, below every
-// joint's limit: the decoded value alone can never trip. The driver's saturation flag does, when it lasts longer
-// than max_velocity_saturation_ticks (a single spike of the motor's velocity estimate is tolerated).
-TEST(SafetySupervisor, SustainedVelocitySaturationTripsTheVelocityLimit) {
-  Supervisor s;
-  s.setJointVelocityLimits({67.5, 33.75, 21.7, 67.5, 33.75, 21.7});
-  Fixture f;
-  const int n = s.limits().max_velocity_saturation_ticks;
-  ASSERT_GE(n, 1);
-  f.sensors.joint_velocity[0] = 50.0;  // AK60-6's +v_max at the abduction joint: inside the 67.5 rad/s limit
-  f.sensors.joint_fault[0] = io::kFaultJointVelocitySaturated;
-  for (int i = 0; i < n; ++i) f.tick(s, 0.002 * i);
-  EXPECT_EQ(s.status().state, SafetyState::kRunning);
-  EXPECT_EQ(s.status().velocity_saturation_ticks, n);
-  f.sensors.joint_fault[0] = io::kFaultNone;  // one unsaturated reply restarts the count
-  f.tick(s, 0.002 * n);
-  EXPECT_EQ(s.status().velocity_saturation_ticks, 0);
-  EXPECT_EQ(s.status().state, SafetyState::kRunning);
-  f.sensors.joint_fault[0] = io::kFaultJointVelocitySaturated;
-  for (int i = 0; i < n; ++i) f.tick(s, 1.0 + 0.002 * i);
-  EXPECT_EQ(s.status().state, SafetyState::kRunning);
-  f.tick(s, 1.0 + 0.002 * n);
-  EXPECT_EQ(s.status().state, SafetyState::kDamping);
-  EXPECT_EQ(s.status().reason, FaultReason::kJointVelocityLimit);
-}
-
 TEST(SafetySupervisor, SwingFootMayBeHigh) {
   Supervisor s;
   Fixture f;

@@ -2,7 +2,8 @@
 #   1. pat-ctl hold: OFF -> CONNECT -> ENABLE -> HOLD (no fault), HOLD for 5 s, pat-ctl stop: STOP/OFF;
 #      the frames candump saw from a second socket equal the firmware's frames_sent (ids 1..6) and
 #      frames_received (id 0) from pat-ctl status;
-#   2. pat-ctl hold again, then `ip link set vcan0 down` during HOLD: DAMPING or OFF with reason "bus error";
+#   2. pat-ctl hold again, then `ip link set vcan0 down` during HOLD: DAMPING with reason "bus error", retrying the
+#      motors' safe off while the interface is down; when it is up again, OFF with every motor confirmed off;
 #      `ip link set vcan0 up`: the fault stays latched and no motion command (kp or kd > 0) reaches the bus.
 # It expects `pat-ctl status` to print `key: value` lines, among them `state: <OFF|CONNECT|ENABLE|HOLD|STEP|
 # STOP|DAMPING>`, `reason: <text>` (latched fault reason, `none` without one), `frames_sent: N` and
@@ -116,15 +117,23 @@ wait_state 5 DAMPING OFF || fail "still $(field state) 5 s after vcan0 went down
 reason=$(field reason)
 echo "firmware scenario: vcan0 down -> $(field state), reason '$reason'"
 case "$reason" in *"bus error"*) ;; *) fail "reason '$reason' does not say bus error" ;; esac
-wait_state 10 OFF || fail "not OFF within 10 s after the bus error (states seen:$seen)"
+# While the interface is down the firmware keeps retrying the motors' safe off (zero torque, exit motor mode) in
+# DAMPING, since MIT motors keep their last command (hal/motor/safe_off_recovery.hpp); it must not call them off.
+sleep 2
+state=$(field state)
+safe_off=$(field safe_off)
+echo "firmware scenario: 2 s with vcan0 down -> $state, safe_off '$safe_off'"
+[ "$state" = DAMPING ] || fail "state $state while the bus is down (expected DAMPING, retrying the safe off)"
+case "$safe_off" in retrying*) ;; *) fail "safe_off '$safe_off' while the bus is down (expected retrying)" ;; esac
 up_line=$(wc -l < /tmp/firmware-bus.log)
 ip link set vcan0 up
-sleep 3
+wait_state 10 OFF || fail "not OFF within 10 s after the interface came back (states seen:$seen)"
 state=$(field state)
 reason=$(field reason)
-echo "firmware scenario: vcan0 up again -> $state, reason '$reason'"
-[ "$state" = OFF ] || [ "$state" = DAMPING ] || fail "state $state after the interface came back"
-case "$reason" in *"bus error"*) ;; *) fail "the reason '$reason' is no longer latched" ;; esac
+safe_off=$(field safe_off)
+echo "firmware scenario: vcan0 up again -> $state, reason '$reason', safe_off '$safe_off'"
+case "$reason" in *"bus error"*"confirmed off"*) ;; *) fail "the reason '$reason' does not say bus error, confirmed off" ;; esac
+case "$safe_off" in confirmed*) ;; *) fail "safe_off '$safe_off' after the interface came back (expected confirmed)" ;; esac
 # Command frames after the interface came back: none may carry gains (a zero-torque or exit frame is fine).
 motion=$(tail -n +$((up_line + 1)) /tmp/firmware-bus.log | sed -n 's/.* 00[1-6]#\(.*\)/\1/p' |
          awk '$0 !~ /^FFFFFFFFFFFFFF/ && (substr($0, 8, 3) != "000" || substr($0, 11, 3) != "000")' | wc -l)

@@ -41,6 +41,7 @@ target_compile_definitions(rmpwbc_options INTERFACE EIGEN_MPL2_ONLY)
 # is one. Raised for every translation unit alike (one value project-wide); such objects live in preallocated
 # members, never on a real-time stack.
 target_compile_definitions(rmpwbc_options INTERFACE EIGEN_STACK_ALLOCATION_LIMIT=1048576)
+target_compile_definitions(rmpwbc_options INTERFACE EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=64)
 if(RMPWBC_MARCH)
   # With AVX/AVX-512, GCC 12 reports -Wmaybe-uninitialized (the `__Y = __Y` idiom of its intrinsics headers) and
   # -Warray-bounds / -Wstringop-overflow (512-bit loads of 3-vectors on paths Eigen never takes) inside Eigen's

@@ -295,11 +295,10 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       if (o.on_frame) o.on_frame(fr);
       if (o.record_frames) r.frames.push_back(fr);
     }
-    // A stopped or fallen robot teaches nothing more after half a second.
-    const bool over = s.fall().fallen() || r.safety_stop;
-    const double since = s.fall().fallen() ? s.fall().fallTime() : r.safety_time;
+    // A stopped or fallen robot teaches nothing more after half a second (after the fall itself, for sweeps).
     if (o.on_branch && s.tick() == o.branch_tick && !o.on_branch(*sim)) return false;
-    return !(over && s.time() > since + 0.5);
+    if (s.fall().fallen()) return !(s.time() > s.fall().fallTime() + o.time_after_fall);
+    return !(r.safety_stop && s.time() > r.safety_time + 0.5);
   });
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (r.tracking_ticks == 0) {

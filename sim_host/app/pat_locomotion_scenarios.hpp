@@ -50,6 +50,10 @@ struct LocomotionScenarioOptions {
   // One row per tick in result.table (locomotionColumns()), for the CSV and plots of a single run. Off for sweeps:
   // they keep only the result's summary, and a table is about 1 kB per tick that each branched trial would copy.
   bool record_table = true;
+  // How long a robot that fell (base below the fall height) is simulated on, so that a single run's log and replay
+  // show the fall. Sweep trials end at the fall (0): a fallen trial has failed whatever follows, and what follows
+  // (legs folding on the ground) is no step. A safety stop without a fall always runs on for 0.5 s.
+  double time_after_fall = 0.5;
 };
 
 struct Touchdown {

@@ -303,6 +303,7 @@ LocomotionScenarioOptions pushTrialOptions(const PushSweepPlan& plan, const Push
   o.push_duration = plan.sweep.push_duration;
   o.strategy = trial.strategy;
   o.record_table = false;  // a trial's result is its summary row
+  o.time_after_fall = 0.0;  // the fall decides the trial
   return o;
 }
 

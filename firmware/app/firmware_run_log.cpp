@@ -150,7 +150,10 @@ void FirmwareRunLog::record(const TickLogRecord& r) {
                             {"stale_joint_reads", r.stale_joint_reads},
                             {"transport_errors", r.transport_errors},
                             {"imu_packets", r.imu_packets},
-                            {"mocap_accepted", r.mocap_accepted}}
+                            {"mocap_accepted", r.mocap_accepted},
+                            {"safe_off", hal::motor::toString(r.safe_off_phase)},
+                            {"safe_off_attempts", r.safe_off_attempts},
+                            {"safe_off_confirmed", r.safe_off_confirmed}}
                            .dump());
 }
 

@@ -9,7 +9,8 @@
 //   /controller/status [rmpwbc.ControllerStatus]  phase, contacts, touchdowns, MPC/WBC forces, footstep targets,
 //                                                 capsule distance, RMPs, safety (zero outside STEP)
 //   /timing            [rmpwbc.Timing]            wake latency, read, control, write, total (us), overrun
-//   /lifecycle         [rmpwbc.Lifecycle]         state, reason, fault latched, bus and sensor counters
+//   /lifecycle         [rmpwbc.Lifecycle]         state, reason, fault latched, bus and sensor counters, the
+//                                                 safe-off recovery after a bus fault (phase, attempts, confirmed)
 // One message per channel per logged record (log.every_ticks). Times: the robot clock (ns).
 #pragma once
 

@@ -46,4 +46,4 @@ add_dependencies(test_pat_sim_command_line pat-sim)
 rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwbc::pat_scenarios LABELS control)
 # Development probe (not a test): the shank collision RMP's terms in a push's crossing step; see crossing_probe.cpp.
 add_executable(crossing_probe crossing_probe.cpp)
-target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim)
+target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::pat_scenarios rmpwbc::sim)

@@ -1,5 +1,6 @@
 // Development probe (not a test): what the shank collision RMP does in a push's crossing step, tick by tick.
 // usage: crossing_probe strategy force_N seed [config] [push_start_s] [duration_s] [max_distance_m]
+//   push_start_s: default T2 of the configuration's gait, as pat-sim push derives it
 //   strategy: baseline | proposed | no-avoidance (region and collision RMPs set as pat-sim push sets them)
 // Runs the set-up of pat-sim push (pat_locomotion_scenarios.cpp) and, on every single-support tick whose shank
 // distance is below max_distance (default 0.12 m), prints one line "R ..." with (names in the header line "H"):
@@ -25,6 +26,7 @@
 #include "firmware/rmp/distance_task_map.hpp"
 #include "firmware/rmp/symmetric_pseudo_inverse.hpp"
 #include "firmware/wbc/projected_rmp_pullback.hpp"
+#include "sim_host/app/pat_push_sweep.hpp"
 #include "sim_host/app/pat_stepping_setup.hpp"
 #include "test/support/probe_arguments.hpp"
 
@@ -52,7 +54,8 @@ int main(int argc, char** argv) {
   const double force = args.real(2, 0.0, "force_N");
   const std::uint64_t seed = args.integer(3, 1, "seed");
   const char* cfg = args.text(4, "sim_host/config/pat.cfg");
-  const double push_start = args.real(5, 2.462, "push_start_s");
+  // The default instant is pat-sim push's: T2 (mid right swing) of the configuration's own gait.
+  const double push_start = args.real(5, rmpwbc::sim::defaultPushStart(cfg), "push_start_s");
   const double duration = args.real(6, push_start + 3.0, "duration_s");
   if (!(duration > 0.0 && duration <= 3600.0)) args.fail("duration must lie in (0, 3600] s");
   const double max_distance = args.real(7, 0.12, "max_distance_m");

@@ -7,6 +7,7 @@
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
 #            mocap-nan | config-errors | mcap-log | all-motors-silent | motor-error-code | bus-off | can-closed |
 #            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun | bus-off-retry |
+#            can-closed-sigterm |
 #            joint-velocity-limit (not registered in ctest: the firmware flags a full-scale velocity, does not stop)
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
@@ -371,6 +372,36 @@ case $scenario in
     check "pat-ctl off: DAMPING -> OFF (operator: off), fault still latched, safe_off abandoned with 0/6 confirmed"
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
     check "pat-firmware still answered its operator and exited 0 on SIGTERM"
+    ;;
+  can-closed-sigterm)
+    # SIGTERM while the off sequence is being retried (the interface is gone for good): the firmware ends the
+    # retry, says that the motors were not confirmed off, exits 0, and its MCAP log (/lifecycle) shows the retry
+    # and its end.
+    make_configs 100 "$src/sim_host/config/pat.cfg"
+    sed -i -e "s#^path = .*pat-firmware.csv#path = $work/fw.mcap#" "$work/robot.cfg"
+    grep -q "^path = $work/fw.mcap" "$work/robot.cfg" || fail "could not set log.path in the robot configuration"
+    start --duration 3 --fault can-closed@1.5
+    wait "$sim_pid"
+    for _ in $(seq 200); do
+      status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
+      attempts=$(echo "$status" | sed -n 's/^safe_off: retrying (attempts \([0-9]*\),.*/\1/p')
+      [ "${attempts:-0}" -ge 3 ] && break; sleep 0.05
+    done
+    [ "${attempts:-0}" -ge 3 ] || fail "no retried off sequence in pat-ctl status: $(echo "$status" | grep -E '^(state|safe_off)')"
+    kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
+    line=$(grep -m 1 "lifecycle: .*DAMPING -> OFF (shutdown before the motors confirmed off (0/6, [0-9]* attempts))" "$work/fw.out") ||
+      fail "no DAMPING -> OFF (shutdown before the motors confirmed off): $(grep lifecycle: "$work/fw.out" | tail -n 1)"
+    check "SIGTERM after $attempts retried attempts: ${line#*: } and exit 0"
+    command -v node > /dev/null || fail "node not found: scripts/install-deps.sh installs it"
+    runs=$(node "$src/tools/replay/check_mcap.mjs" "$work/fw.mcap" --runs /lifecycle:safe_off --runs /lifecycle:state) ||
+      fail "the firmware's MCAP log did not read back: $runs"
+    echo "$runs" | grep "^runs"
+    echo "$runs" | grep -Eq '^runs /lifecycle safe_off: "idle" x[0-9]+ -> "retrying" x[0-9]+ -> "abandoned" x[0-9]+$' ||
+      fail "/lifecycle safe_off is not idle -> retrying -> abandoned"
+    echo "$runs" | grep -Eq '^runs /lifecycle state: .*"STEP" x[0-9]+ -> "DAMPING" x[0-9]+ -> "OFF" x[0-9]+$' ||
+      fail "/lifecycle state does not end STEP -> DAMPING -> OFF"
+    check "the MCAP log's /lifecycle: safe_off idle -> retrying -> abandoned, state STEP -> DAMPING -> OFF"
     ;;
   bus-off-retry)
     # The bus goes off for 0.5 s at 1.5 s of stepping (pat-sim's bus-off-for: one CAN_ERR_BUSOFF error frame,

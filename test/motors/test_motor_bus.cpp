@@ -16,6 +16,7 @@
 #include "hal/motor/motor_bus.hpp"
 #include "sim_host/motors/emulated_motor_set.hpp"
 #include "test/support/allocation_counter.hpp"
+#include "test/support/emulated_pat_motors.hpp"
 
 namespace {
 
@@ -29,24 +30,12 @@ namespace io = rmpwbc::io;
 constexpr int kJoints = kPatJointCount;
 using Vector6 = Eigen::Matrix<double, kJoints, 1>;
 
-// Pat's bus: driver, wire, motors, and a joint state the test moves by hand.
-struct PatBus {
+// Pat's bus: the driver on the wire to the emulated motors (test/support/emulated_pat_motors.hpp).
+struct PatBus : rmpwbc::test::EmulatedPatMotors {
   explicit PatBus(EmulatedMotorSettings settings = {})
-      : driver(bus.host(), patJointMapping()), motors(bus.device(), patJointMapping(), settings) {}
+      : EmulatedPatMotors(settings), driver(bus.host(), patJointMapping()) {}
 
-  // One lockstep exchange: the motors take what the driver sent, see the joint state, and answer.
-  void exchange() {
-    motors.processCommands();
-    motors.step(q, qd, 2e-3, tau);
-    motors.sendReplies();
-  }
-
-  InProcessBus bus;
   MotorBus<kJoints> driver;
-  EmulatedMotorSet<kJoints> motors;
-  Vector6 q = (Vector6() << 0.16, -0.46, 1.2, -0.16, -0.46, 1.2).finished();  // the standing posture
-  Vector6 qd = Vector6::Zero();
-  Vector6 tau = Vector6::Zero();
   io::SensorFrame<kJoints> sensors;
   io::CommandFrame<kJoints> commands;
 };

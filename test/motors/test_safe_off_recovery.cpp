@@ -6,15 +6,12 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Core>
-
 #include "firmware/io/command_frame.hpp"
 #include "firmware/io/sensor_frame.hpp"
-#include "hal/can/in_process_bus.hpp"
 #include "hal/motor/joint_mapping.hpp"
 #include "hal/motor/motor_bus.hpp"
-#include "sim_host/motors/emulated_motor_set.hpp"
 #include "test/support/allocation_counter.hpp"
+#include "test/support/emulated_pat_motors.hpp"
 
 namespace {
 
@@ -22,13 +19,10 @@ using namespace rmpwbc::hal::motor;
 using rmpwbc::hal::can::CanFrame;
 using rmpwbc::hal::can::CanStatus;
 using rmpwbc::hal::can::CanTransport;
-using rmpwbc::hal::can::InProcessBus;
-using rmpwbc::sim::motors::EmulatedMotorSet;
 namespace io = rmpwbc::io;
 
 constexpr int kJoints = kPatJointCount;
 constexpr std::int64_t kRetryTicks = 50;  // 100 ms at 2 ms, as shipped
-using Vector6 = Eigen::Matrix<double, kJoints, 1>;
 
 // Between the driver and the wire: the next `fail_sends` sends fail (as SocketCAN's write does with ENOBUFS or
 // ENETDOWN while the controller is bus-off), or, with `lose_sends`, every send is accepted and then lost (a frame
@@ -54,10 +48,8 @@ class FaultyTransport final : public CanTransport {
   CanTransport& inner_;
 };
 
-struct Robot {
-  Robot() : faulty(bus.host()), driver(faulty, patJointMapping()), motors(bus.device(), patJointMapping()) {
-    recovery.setRetryPeriodTicks(kRetryTicks);
-  }
+struct Robot : rmpwbc::test::EmulatedPatMotors {
+  Robot() : faulty(bus.host()), driver(faulty, patJointMapping()) { recovery.setRetryPeriodTicks(kRetryTicks); }
 
   // Enabled, holding a stiff command (what a fault leaves the motors executing), then the bus fails.
   void enableAndFault() {
@@ -78,25 +70,10 @@ struct Robot {
     static_cast<void>(driver.read(sensors));
     return recovery.update(driver);
   }
-  void exchange() {
-    motors.processCommands();
-    motors.step(q, qd, 2e-3, tau);
-    motors.sendReplies();
-  }
-  int motorsInMotorMode() {
-    int n = 0;
-    for (int j = 0; j < kJoints; ++j) n += motors.motor(j).motorMode() ? 1 : 0;
-    return n;
-  }
 
-  InProcessBus bus;
   FaultyTransport faulty;
   MotorBus<kJoints> driver;
-  EmulatedMotorSet<kJoints> motors;
   SafeOffRecovery<kJoints> recovery;
-  Vector6 q = (Vector6() << 0.16, -0.46, 1.2, -0.16, -0.46, 1.2).finished();
-  Vector6 qd = Vector6::Zero();
-  Vector6 tau = Vector6::Zero();
   io::SensorFrame<kJoints> sensors;
   io::CommandFrame<kJoints> commands;
 };

@@ -8,7 +8,10 @@
 //   - log times never decrease on a channel;
 //   - with --expect: exactly these channels, each with its schema name and message count.
 //   - with --same-counts: every channel has the same number of messages; with --min-count N: each at least N.
+//   - with --runs topic:field (repeatable): prints the field's values on that channel as runs in log order,
+//     "runs /lifecycle safe_off: idle x1250 -> retrying x300 -> abandoned x1", for the caller to check.
 // Usage: node check_mcap.mjs FILE.mcap [--expect topic=schema:count|*,...] [--same-counts] [--min-count N]
+//                            [--runs topic:field]...
 // Exit 0 and one summary line per channel when every check holds, 1 with the reason otherwise.
 import { readFileSync } from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
@@ -27,6 +30,7 @@ const file = args[0];
 let expect = null;
 let sameCounts = false;
 let minCount = 0;
+const runs = [];
 for (let i = 1; i < args.length; ++i) {
   if (args[i] === "--expect") {
     expect = new Map();
@@ -37,6 +41,11 @@ for (let i = 1; i < args.length; ++i) {
     }
   } else if (args[i] === "--same-counts") sameCounts = true;
   else if (args[i] === "--min-count") minCount = Number(args[++i]);
+  else if (args[i] === "--runs") {
+    const m = /^([^:]+):(.+)$/.exec(args[++i] ?? "");
+    if (!m) fail("--runs takes topic:field");
+    runs.push({ topic: m[1], field: m[2], values: [] });
+  }
   else fail(`unknown argument ${args[i]}`);
 }
 
@@ -47,7 +56,7 @@ try {
   fail(`${file}: ${e.message}`);
 }
 
-// A small JSON Schema checker (the subset the logs use: type, properties, required, items).
+// A small JSON Schema checker (the subset the logs use: type, enum, properties, required, items).
 function validate(value, schema, path, requireAll = false) {
   const t = schema.type;
   const is = {
@@ -67,6 +76,9 @@ function validate(value, schema, path, requireAll = false) {
   if (t !== undefined) {
     if (!is[t]) return `${path}: schema type '${t}' not supported by this checker`;
     if (!is[t](value)) return `${path}: expected ${t}, got ${JSON.stringify(value)?.slice(0, 80)}`;
+  }
+  if (schema.enum && !schema.enum.includes(value)) {
+    return `${path}: ${JSON.stringify(value)?.slice(0, 80)} is not one of ${schema.enum.join("|")}`;
   }
   if (t === "object") {
     for (const r of schema.required ?? []) if (!(r in value)) return `${path}: missing required field '${r}'`;
@@ -143,6 +155,14 @@ try {
         if (prev !== undefined && record.logTime < prev) fail(`${ch.topic}: log time goes back at message ${counts.get(ch.id)}`);
         lastTime.set(ch.id, record.logTime);
         counts.set(ch.id, counts.get(ch.id) + 1);
+        for (const r of runs) {
+          if (r.topic !== ch.topic) continue;
+          if (!(r.field in msg)) fail(`${ch.topic}: message ${counts.get(ch.id) - 1} has no field '${r.field}'`);
+          const v = JSON.stringify(msg[r.field]);
+          const last = r.values[r.values.length - 1];
+          if (last && last.value === v) ++last.count;
+          else r.values.push({ value: v, count: 1 });
+        }
         break;
       }
       case "DataEnd":
@@ -210,4 +230,8 @@ if (expect) {
 if (sameCounts && new Set(counts.values()).size > 1) fail(`channels differ in message counts: ${[...counts.values()].join(", ")}`);
 for (const [id, n] of counts) if (n < minCount) fail(`${channels.get(id).topic}: ${n} messages, fewer than ${minCount}`);
 for (const [id, c] of channels) console.log(`${c.topic} [${schemas.get(c.schemaId).name}]: ${counts.get(id)} messages`);
+for (const r of runs) {
+  if (![...channels.values()].some((c) => c.topic === r.topic)) fail(`--runs: no channel ${r.topic}`);
+  console.log(`runs ${r.topic} ${r.field}: ${r.values.map((v) => `${v.value} x${v.count}`).join(" -> ")}`);
+}
 console.log(`check_mcap: OK: ${file}: ${total} messages on ${channels.size} channels, CRCs and statistics agree`);

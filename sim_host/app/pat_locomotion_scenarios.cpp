@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "firmware/control/locomotion_config_file.hpp"
@@ -122,6 +123,8 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   const bool pushed = o.scenario == "push" && o.push_force != 0.0 && o.push_duration > 0.0;
   const double push_angle = o.push_direction_deg * std::numbers::pi / 180.0;
   std::array<bool, 2> was_contact{true, true};
+  std::optional<std::uint64_t> collisions_at_fall;  // leg collisions begun until the fall, and their deepest
+  double penetration_at_fall = 0.0;
   bool commanded = false;
   Pat::Data truth{};
   const auto t0 = std::chrono::steady_clock::now();
@@ -140,12 +143,22 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       r.max_yaw = std::max(r.max_yaw, std::abs(yaw));
       ++r.tracking_ticks;
     }
+    // The result describes the robot until it fell (the fall's tick included); what follows, legs folding on the
+    // ground, is shown in a single run's log but counted nowhere, so the summary does not depend on how long a run
+    // goes on after a fall (time_after_fall).
+    const bool up = !s.fall().fallen() || s.time() <= s.fall().fallTime();
+    if (s.fall().fallen() && !collisions_at_fall) {
+      collisions_at_fall = s.selfCollisions().eventCount();
+      for (int i = 0; i < s.selfCollisions().storedEvents(); ++i) {
+        penetration_at_fall = std::max(penetration_at_fall, s.selfCollisions().event(i).max_penetration);
+      }
+    }
     std::array<bool, 2> touchdown{false, false};
     for (int f = 0; f < 2; ++f) {
       touchdown[f] = !was_contact[f] && st.in_contact[f];
       // Touchdowns are the gait's while it steps: after a safety stop the damped legs fold wherever they fall,
       // which is neither a planned footstep nor a crossing step.
-      if (!was_contact[f] && st.in_contact[f] && st.safety == safety::SafetyState::kRunning) {
+      if (up && !was_contact[f] && st.in_contact[f] && st.safety == safety::SafetyState::kRunning) {
         Touchdown td;
         td.foot = f;
         td.time = s.time();
@@ -162,7 +175,7 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       }
       was_contact[f] = st.in_contact[f];
     }
-    if (!r.safety_stop && st.safety != safety::SafetyState::kRunning) {
+    if (up && !r.safety_stop && st.safety != safety::SafetyState::kRunning) {
       r.safety_stop = true;
       r.safety_reason = safety::toString(st.fault);
       r.safety_time = s.time();
@@ -309,10 +322,15 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   r.real_time_factor = r.wall_time > 0.0 ? r.simulated_time / r.wall_time : 0.0;
   r.fallen = sim->fall().fallen();
   r.fall_time = sim->fall().fallTime();
-  r.self_collisions = sim->selfCollisions().eventCount();
   r.min_capsule_clearance = sim->selfCollisions().minimumClearance();
-  for (int i = 0; i < sim->selfCollisions().storedEvents(); ++i) {
-    r.max_penetration = std::max(r.max_penetration, sim->selfCollisions().event(i).max_penetration);
+  if (collisions_at_fall) {
+    r.self_collisions = *collisions_at_fall;
+    r.max_penetration = penetration_at_fall;
+  } else {
+    r.self_collisions = sim->selfCollisions().eventCount();
+    for (int i = 0; i < sim->selfCollisions().storedEvents(); ++i) {
+      r.max_penetration = std::max(r.max_penetration, sim->selfCollisions().event(i).max_penetration);
+    }
   }
   return r;
 }

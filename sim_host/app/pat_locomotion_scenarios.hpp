@@ -78,6 +78,8 @@ struct LocomotionScenarioResult {
   double max_yaw = 0.0;
   std::int64_t tracking_ticks = 0;    // how many ticks the two maxima are taken over
   double max_touchdown_error = 0.0;   // m, horizontal distance of a landing from its planned footstep
+  // Leg collisions, the safety stop and touchdowns count until the robot fell (its tick included), not while it
+  // lies on the ground: the summary does not depend on options.time_after_fall.
   std::uint64_t self_collisions = 0;  // shank/thigh capsule contacts begun
   double max_penetration = 0.0;       // m
   double min_capsule_clearance = 0.0; // m

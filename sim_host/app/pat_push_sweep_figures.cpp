@@ -1,6 +1,7 @@
 #include "sim_host/app/pat_push_sweep_figures.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 namespace rmpwbc::sim {
@@ -191,6 +193,62 @@ std::vector<MatchedDifficultyRow> matchedDifficulty(const PushSweepPlan& plan,
   }
   evaluate("all", std::nullopt, mean_b, mean_p / mean_b - 1.0);
   return rows;
+}
+
+std::vector<Fig4bRow> fig4bCases(const std::vector<PushTrialResult>& results) {
+  // (instant, direction, force) -> seed -> the three strategies' results (null until seen).
+  using Key = std::tuple<int, double, double>;
+  using Trio = std::array<const PushTrialResult*, 3>;
+  std::map<Key, std::map<std::uint64_t, Trio>> pushes;
+  for (const PushTrialResult& r : results) {
+    const PushTrial& t = r.trial;
+    Trio& trio = pushes[Key{static_cast<int>(t.instant), t.direction_deg, t.force}][t.seed];
+    trio[static_cast<std::size_t>(t.strategy)] = &r;
+  }
+  const auto add = [](Fig4bStrategyOutcomes& o, const PushTrialResult& r) {
+    o.recovered += r.success ? 1 : 0;
+    o.fell += r.fallen ? 1 : 0;
+    o.crossed += r.crossing_steps > 0 ? 1 : 0;
+    o.collided += r.collisions > 0 ? 1 : 0;
+  };
+  std::vector<Fig4bRow> rows;
+  for (const auto& [key, seeds] : pushes) {
+    Fig4bRow row;
+    row.instant = static_cast<PushInstant>(std::get<0>(key));
+    row.direction_deg = std::get<1>(key);
+    row.force = std::get<2>(key);
+    for (const auto& [seed, trio] : seeds) {
+      const PushTrialResult* b = trio[static_cast<std::size_t>(PushStrategy::kBaseline)];
+      const PushTrialResult* p = trio[static_cast<std::size_t>(PushStrategy::kProposed)];
+      const PushTrialResult* n = trio[static_cast<std::size_t>(PushStrategy::kNoAvoidance)];
+      if (b == nullptr || p == nullptr || n == nullptr) continue;
+      ++row.seeds;
+      add(row.baseline, *b);
+      add(row.proposed, *p);
+      add(row.no_avoidance, *n);
+      const bool baseline_fails_without_crossing = !b->success && b->crossing_steps == 0;
+      const bool unavoided_crossing_collides = n->crossing_steps > 0 && n->collisions > 0;
+      const bool proposed_crosses_clear_and_recovers = p->crossing_steps > 0 && p->collisions == 0 && p->success;
+      row.cases += baseline_fails_without_crossing && unavoided_crossing_collides && proposed_crosses_clear_and_recovers;
+    }
+    if (row.seeds > 0) rows.push_back(row);
+  }
+  return rows;
+}
+
+std::string formatFig4bCases(const std::vector<Fig4bRow>& rows) {
+  std::ostringstream o;
+  o << "| instant | direction (deg) | force (N) | Fig. 4(b) case | baseline fell / collided | proposed recovered / "
+       "crossed / collided | no-avoidance recovered / crossed / collided |\n|---|---|---|---|---|---|---|\n";
+  for (const Fig4bRow& r : rows) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %s | %g | %g | %d of %d | %d / %d | %d / %d / %d | %d / %d / %d |\n",
+                  toString(r.instant), r.direction_deg, r.force, r.cases, r.seeds, r.baseline.fell,
+                  r.baseline.collided, r.proposed.recovered, r.proposed.crossed, r.proposed.collided,
+                  r.no_avoidance.recovered, r.no_avoidance.crossed, r.no_avoidance.collided);
+    o << line;
+  }
+  return o.str();
 }
 
 std::string formatMatchedDifficulty(const std::vector<MatchedDifficultyRow>& rows) {

@@ -43,6 +43,23 @@ std::vector<MatchedDifficultyRow> matchedDifficulty(const PushSweepPlan& plan,
                                                     const std::vector<PushTrialResult>& results);
 std::string formatMatchedDifficulty(const std::vector<MatchedDifficultyRow>& rows);
 
+// The paper's Fig. 4(b) case, counted per (instant, direction, force) over the seeds: the baseline fails without
+// a crossing step, the extended region without collision RMPs (no-avoidance) crosses and collides, and the proposed
+// strategy crosses without a collision and recovers; beside it, what each strategy did on those seeds. Needs all
+// three strategies in the sweep; otherwise returns an empty list.
+struct Fig4bStrategyOutcomes {
+  int recovered = 0, fell = 0, crossed = 0, collided = 0;  // seeds (crossed: at least one crossing step)
+};
+struct Fig4bRow {
+  PushInstant instant = PushInstant::kT2;
+  double direction_deg = 0.0, force = 0.0;
+  int seeds = 0;  // seeds run under all three strategies
+  int cases = 0;  // of them, seeds showing the Fig. 4(b) case
+  Fig4bStrategyOutcomes baseline, proposed, no_avoidance;
+};
+std::vector<Fig4bRow> fig4bCases(const std::vector<PushTrialResult>& results);
+std::string formatFig4bCases(const std::vector<Fig4bRow>& rows);  // Markdown table
+
 // Table I of this sweep next to the paper's (Markdown, for the README).
 std::string formatPaperComparison(const PushSweepPlan& plan, const PushSweepSummary& summary);
 

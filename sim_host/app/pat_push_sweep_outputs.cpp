@@ -231,6 +231,13 @@ void writePushSweepOutputs(const PushSweepPlan& plan, const std::vector<PushTria
          << formatMatchedDifficulty(matchedDifficulty(plan, results)) << "```\n";
     if (!text) throw std::runtime_error("cannot write " + (base / "sweep_vs_paper.md").string());
   }
+  if (const std::vector<Fig4bRow> cases = fig4bCases(results); !cases.empty()) {
+    std::ofstream text((base / "sweep_fig4b.md").string());
+    text << "The paper's Fig. 4(b) case per push (seeds): the baseline fails without crossing, no-avoidance crosses "
+            "and collides, the proposed strategy crosses without a collision and recovers.\n\n"
+         << formatFig4bCases(cases);
+    if (!text) throw std::runtime_error("cannot write " + (base / "sweep_fig4b.md").string());
+  }
   // The configuration exactly as the trials read it: the source tree's file may have moved on since.
   const std::string config_copy = (base / "sweep.cfg").string();
   std::ofstream out(config_copy, std::ios::binary);

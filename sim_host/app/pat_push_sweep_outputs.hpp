@@ -26,7 +26,8 @@ void writePushSweepJson(const PushSweepPlan& plan, const PushSweepSummary& summa
                         const std::string& path);
 void writePushSweepSvg(const PushSweepPlan& plan, const PushSweepSummary& summary, const std::string& path);
 // Creates `folder` and writes sweep.csv, sweep.json, sweep.svg, sweep.cfg (the configuration used),
-// sweep_polar_<instant>.svg (Fig. 4(c)) and sweep_vs_paper.md (Table I beside the paper's, matched difficulty).
+// sweep_polar_<instant>.svg (Fig. 4(c)), sweep_vs_paper.md (Table I beside the paper's, matched difficulty) and,
+// when the sweep runs baseline, proposed and no-avoidance, sweep_fig4b.md (the Fig. 4(b) case per push).
 void writePushSweepOutputs(const PushSweepPlan& plan, const std::vector<PushTrialResult>& results,
                            const PushSweepSummary& summary, const PushSweepRunInfo& info, const std::string& folder);
 

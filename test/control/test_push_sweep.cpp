@@ -22,6 +22,7 @@
 #include "firmware/gait/gait_scheduler.hpp"
 #include "sim_host/app/pat_locomotion_scenarios.hpp"
 #include "sim_host/app/pat_push_sweep.hpp"
+#include "sim_host/app/pat_push_sweep_figures.hpp"
 #include "sim_host/app/pat_push_sweep_outputs.hpp"
 
 namespace {
@@ -122,11 +123,20 @@ TEST_F(TinyPushSweep, TrialEqualsTheSinglePushScenarioWithTheSameSeed) {
   o.push_start = r.trial.push_time;
   o.push_duration = plan_->sweep.push_duration;
   o.duration = r.trial.push_time + plan_->sweep.evaluation_window;
+  // pat-sim push runs on for 0.5 s after a fall (time_after_fall, so that the fall shows in its log), the sweep's
+  // trial ends at the fall: the rows agree all the same, because the result counts until the fall.
+  ASSERT_EQ(o.time_after_fall, 0.5);
+  ASSERT_EQ(pushTrialOptions(*plan_, r.trial).time_after_fall, 0.0);
   const LocomotionScenarioResult single = runLocomotionScenario(o);
+  EXPECT_TRUE(r.fallen) << "trial 3 (100 N) was meant to fall, so that the runs differ in length: " << describe(r);
+  EXPECT_GT(single.simulated_time, single.fall_time + 0.45);
   EXPECT_EQ(single.success(), r.success) << describe(r);
   EXPECT_EQ(single.fallen, r.fallen);
+  EXPECT_EQ(single.fall_time, r.fall_time);
+  EXPECT_EQ(single.safety_stop, r.safety_stop);
   EXPECT_EQ(single.self_collisions, r.collisions);
   EXPECT_EQ(single.crossing_steps, r.crossing_steps);
+  EXPECT_EQ(single.max_penetration, r.max_penetration);
 }
 
 // Recounts success rates and the paired ratios from sweep.csv as written, keyed by the push (force, direction,
@@ -229,6 +239,54 @@ TEST_F(TinyPushSweep, RatiosOnSyntheticOutcomes) {
   // Results that are not the plan's are refused.
   results.pop_back();
   EXPECT_THROW(summarizePushSweep(*plan_, results), std::invalid_argument);
+}
+
+// The Fig. 4(b) count on made-up outcomes: a seed counts only when all three strategies do their part.
+TEST(Fig4bCases, CountTheSeedsWhereEveryStrategyDoesItsPart) {
+  const auto trial = [](PushStrategy s, std::uint64_t seed, bool success, int crossings, std::uint64_t collisions) {
+    PushTrialResult r;
+    r.trial = PushTrial{s, 40.0, 90.0, PushInstant::kT2, 2.462, seed};
+    r.success = success;
+    r.fallen = !success && collisions == 0;
+    r.crossing_steps = crossings;
+    r.collisions = collisions;
+    return r;
+  };
+  using S = PushStrategy;
+  const std::vector<PushTrialResult> results = {
+      // seed 1: the case
+      trial(S::kBaseline, 1, false, 0, 0), trial(S::kProposed, 1, true, 1, 0), trial(S::kNoAvoidance, 1, false, 1, 2),
+      // seed 2: the proposed strategy collides too
+      trial(S::kBaseline, 2, false, 0, 0), trial(S::kProposed, 2, false, 1, 1), trial(S::kNoAvoidance, 2, false, 1, 1),
+      // seed 3: the baseline recovers
+      trial(S::kBaseline, 3, true, 0, 0), trial(S::kProposed, 3, true, 1, 0), trial(S::kNoAvoidance, 3, false, 1, 1),
+      // seed 4: no-avoidance collides without crossing
+      trial(S::kBaseline, 4, false, 0, 0), trial(S::kProposed, 4, true, 1, 0), trial(S::kNoAvoidance, 4, false, 0, 1),
+      // seed 5: no no-avoidance run, not counted
+      trial(S::kBaseline, 5, false, 0, 0), trial(S::kProposed, 5, true, 1, 0)};
+  const std::vector<Fig4bRow> rows = fig4bCases(results);
+  ASSERT_EQ(rows.size(), 1u);
+  const Fig4bRow& r = rows[0];
+  EXPECT_EQ(r.instant, PushInstant::kT2);
+  EXPECT_EQ(r.force, 40.0);
+  EXPECT_EQ(r.direction_deg, 90.0);
+  EXPECT_EQ(r.seeds, 4);
+  EXPECT_EQ(r.cases, 1);
+  EXPECT_EQ(r.baseline.recovered, 1);
+  EXPECT_EQ(r.baseline.fell, 3);
+  EXPECT_EQ(r.proposed.recovered, 3);
+  EXPECT_EQ(r.proposed.crossed, 4);
+  EXPECT_EQ(r.proposed.collided, 1);
+  EXPECT_EQ(r.no_avoidance.crossed, 3);
+  EXPECT_EQ(r.no_avoidance.collided, 4);
+  EXPECT_NE(formatFig4bCases(rows).find("| T2 | 90 | 40 | 1 of 4 | 3 / 0 | 3 / 4 / 1 | 0 / 3 / 4 |"), std::string::npos)
+      << formatFig4bCases(rows);
+  // Without no-avoidance in the sweep there is nothing to count.
+  std::vector<PushTrialResult> two;
+  for (const PushTrialResult& x : results) {
+    if (x.trial.strategy != S::kNoAvoidance) two.push_back(x);
+  }
+  EXPECT_TRUE(fig4bCases(two).empty());
 }
 
 // The instants against an independent reading of the scheduler: step it tick by tick from the gait start and

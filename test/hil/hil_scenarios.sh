@@ -65,6 +65,16 @@ check_stop() {  # $1: the reason's beginning; $2: the tick log's state at that t
   [ "$state" = "$expected" ] || fail "the firmware's tick log has state '$state' at the fault's tick $tick (expected $expected)"
   check "STEP -> DAMPING -> OFF at tick $tick, reason '$1' latched; the tick log has $expected from that tick"
 }
+# Polls pat-ctl status until the firmware has retried the off sequence at least 3 times (10 s at most); sets
+# status (the last status text) and attempts.
+wait_for_safe_off_retries() {
+  for _ in $(seq 200); do
+    status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
+    attempts=$(echo "$status" | sed -n 's/^safe_off: retrying (attempts \([0-9]*\),.*/\1/p')
+    [ "${attempts:-0}" -ge 3 ] && return; sleep 0.05
+  done
+  fail "no retried off sequence in pat-ctl status: $(echo "$status" | grep -E '^(state|safe_off)')"
+}
 # What the firmware put on the bus after its stop, as the simulator read it back.
 check_bus_damped() {  # damping, then one exit-motor-mode frame per motor and nothing after
   local line damping
@@ -347,12 +357,7 @@ case $scenario in
     grep -q "error: the CAN socket was closed" "$work/sim.out" || fail "pat-sim hil did not close its CAN end"
     # The bus never comes back: the firmware keeps retrying the off sequence (every send fails), stays in
     # DAMPING with the fault latched and says so, until the operator's `off` ends it.
-    for _ in $(seq 200); do
-      status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
-      attempts=$(echo "$status" | sed -n 's/^safe_off: retrying (attempts \([0-9]*\),.*/\1/p')
-      [ "${attempts:-0}" -ge 3 ] && break; sleep 0.05
-    done
-    [ "${attempts:-0}" -ge 3 ] || fail "no retried off sequence in pat-ctl status: $(echo "$status" | grep -E '^(state|safe_off)')"
+    wait_for_safe_off_retries
     echo "$status" | grep -q "^state: DAMPING" && echo "$status" | grep -q "^fault_latched: yes" &&
       echo "$status" | grep -q "^reason: bus error" || fail "pat-ctl status while retrying: $(echo "$status" | head -n 3)"
     echo "$status" | grep -q "^safe_off: retrying (attempts [0-9]*, motors confirmed off 0/6)" || fail "safe_off line: $status"
@@ -382,12 +387,7 @@ case $scenario in
     grep -q "^path = $work/fw.mcap" "$work/robot.cfg" || fail "could not set log.path in the robot configuration"
     start --duration 3 --fault can-closed@1.5
     wait "$sim_pid"
-    for _ in $(seq 200); do
-      status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
-      attempts=$(echo "$status" | sed -n 's/^safe_off: retrying (attempts \([0-9]*\),.*/\1/p')
-      [ "${attempts:-0}" -ge 3 ] && break; sleep 0.05
-    done
-    [ "${attempts:-0}" -ge 3 ] || fail "no retried off sequence in pat-ctl status: $(echo "$status" | grep -E '^(state|safe_off)')"
+    wait_for_safe_off_retries
     kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
     line=$(grep -m 1 "lifecycle: .*DAMPING -> OFF (shutdown before the motors confirmed off (0/6, [0-9]* attempts))" "$work/fw.out") ||

@@ -78,7 +78,8 @@ int main(int argc, char** argv) {
                 config.operator_socket.c_str(), report.c_str());
     std::fflush(stdout);
     const int code = robot->run(g_stop);
-    std::printf("pat-firmware: signal %d, motors off; final status:\n%s", g_stop.load(), robot->statusText().c_str());
+    // Whether the motors are off the status says (state, safe_off): after a bus fault they may not be confirmed.
+    std::printf("pat-firmware: signal %d, stopped; final status:\n%s", g_stop.load(), robot->statusText().c_str());
     return code;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pat-firmware: refusing to start: %s\n", e.what());

@@ -147,6 +147,8 @@ int PatRobot::run(const std::atomic<int>& stop_signal) {
     }
     if (shutdown && lifecycle_.state() == LifecycleState::kOff) break;
   }
+  // The service takes the last ticks' records (the final OFF transition among them) before anyone reads the status.
+  service_.stop();
   return 0;
 }
 

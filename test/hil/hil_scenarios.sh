@@ -390,9 +390,14 @@ case $scenario in
     wait_for_safe_off_retries
     kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
-    line=$(grep -m 1 "lifecycle: .*DAMPING -> OFF (shutdown before the motors confirmed off (0/6, [0-9]* attempts))" "$work/fw.out") ||
+    line=$(grep -m 1 "lifecycle: .*DAMPING -> OFF (bus error; shutdown before the motors confirmed off (0/6, [0-9]* attempts))" "$work/fw.out") ||
       fail "no DAMPING -> OFF (shutdown before the motors confirmed off): $(grep lifecycle: "$work/fw.out" | tail -n 1)"
     check "SIGTERM after $attempts retried attempts: ${line#*: } and exit 0"
+    grep -A 3 "final status:" "$work/fw.out" | grep -q "^state: OFF" ||
+      fail "the final status does not say OFF: $(grep -A 3 'final status:' "$work/fw.out")"
+    grep -q "^safe_off: abandoned (attempts [0-9]*, motors confirmed off 0/6)" "$work/fw.out" ||
+      fail "the final status does not say safe_off abandoned"
+    check "the final status after SIGTERM: state OFF, safe_off abandoned, 0/6 motors confirmed off"
     command -v node > /dev/null || fail "node not found: scripts/install-deps.sh installs it"
     runs=$(node "$src/tools/replay/check_mcap.mjs" "$work/fw.mcap" --runs /lifecycle:safe_off --runs /lifecycle:state) ||
       fail "the firmware's MCAP log did not read back: $runs"

@@ -76,11 +76,11 @@ wait_for_safe_off_retries() {
   fail "no retried off sequence in pat-ctl status: $(echo "$status" | grep -E '^(state|safe_off)')"
 }
 # What the firmware put on the bus after its stop, as the simulator read it back.
-check_bus_damped() {  # damping, then one exit-motor-mode frame per motor and nothing after
-  local line damping
+check_bus_damped() {  # damping, then one exit-motor-mode frame per motor and nothing after; $1: fewest damping commands (6)
+  local line damping least=${1:-6}
   line=$(grep "on the bus after the run" "$work/sim.out")
   damping=$(echo "$line" | sed -n 's/.*damping commands \([0-9]*\),.*/\1/p')
-  [ "${damping:-0}" -ge 6 ] || fail "no damping commands on the bus: $line"
+  [ "${damping:-0}" -ge "$least" ] || fail "too few damping commands on the bus (${damping:-none}, expected at least $least): $line"
   echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
   check "damping ($damping commands) then one exit-motor-mode frame per motor, nothing after"
 }
@@ -197,11 +197,7 @@ case $scenario in
     grep -q "STEP -> STOP (signal: shutting down)" "$work/fw.out" || fail "SIGTERM did not lead STEP to STOP"
     grep -q "STOP -> OFF" "$work/fw.out" || fail "STOP did not end in OFF"
     check "SIGTERM in STEP: STEP -> STOP -> OFF, exit 0"
-    line=$(grep "on the bus after the run" "$work/sim.out")
-    damping=$(echo "$line" | sed -n 's/.*damping commands \([0-9]*\),.*/\1/p')
-    [ "${damping:-0}" -ge 400 ] || fail "too few damping commands on the bus ($damping; expected 1 s x 500 Hz x 6 motors)"
-    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "not exactly one exit-motor-mode frame per motor, last: $line"
-    check "read back from the bus: $damping damping commands, then one exit-motor-mode frame per motor and nothing after"
+    check_bus_damped 400  # about 1 s x 500 Hz x 6 motors of damping
     ;;
   stale-motor|stale-imu|stale-mocap)
     make_configs 100 "$src/sim_host/config/pat.cfg"
@@ -519,11 +515,7 @@ case $scenario in
     overruns=$(echo "$status" | sed -n 's/^overruns: \([0-9]*\)/\1/p')
     [ "${overruns:-0}" -ge 1 ] || fail "pat-ctl status shows no overrun: $status"
     check "pat-ctl status: overruns $overruns"
-    line=$(grep "on the bus after the run" "$work/sim.out")
-    damping=$(echo "$line" | sed -n 's/.*damping commands \([0-9]*\),.*/\1/p')
-    [ "${damping:-0}" -ge 400 ] || fail "too few damping commands on the bus ($damping; expected about 1 s x 500 Hz x 6 motors)"
-    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
-    check "read back from the bus: $damping damping commands, then one exit-motor-mode frame per motor and nothing after"
+    check_bus_damped 400  # about 1 s x 500 Hz x 6 motors of damping
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
     ;;
   config-errors)

@@ -4,7 +4,7 @@
 #
 #   build-initramfs.sh <cache> <work folder> <output.cpio.gz> [binary ...]
 #
-# Contents: busybox-static (the shell and tools, /init below), can-utils, the CAN kernel modules needed for vcan
+# Contents: busybox-static (the shell and tools, /init below), can-utils, chrt, the CAN kernel modules needed for vcan
 # and raw sockets with their dependencies (from modules.dep), the given project binaries in /opt/rmpwbc/bin with
 # the shared libraries `ldd` names, the bench's steps (steps/*.sh, run in name order by init.sh) and the files in
 # $KTEST_DATA (in /bench/data).
@@ -36,6 +36,9 @@ dpkg-deb -x "$(ls "$cache"/busybox-static_*.deb | tail -1)" "$work/busybox"
 cp "$work/busybox/bin/busybox" "$root/bin/busybox"
 dpkg-deb -x "$(ls "$cache"/can-utils_*.deb | tail -1)" "$work/can-utils"
 cp "$work/can-utils/usr/bin/"* "$root/usr/bin/"
+# chrt (util-linux, Essential in Debian, so on every build machine): busybox has none, and the bench's candump
+# runs at a real-time priority (steps/50-firmware.sh).
+cp /usr/bin/chrt "$root/usr/bin/"
 
 # Modules in load order: each one's dependencies (modules.dep lists them, nearest first) before it.
 modules_dir="$kernel_root/lib/modules/$kernel_version"

@@ -1,7 +1,7 @@
 # The robot firmware on the PREEMPT_RT kernel's CAN stack, against pat-motor-emulator on vcan0:
 #   1. pat-ctl hold: OFF -> CONNECT -> ENABLE -> HOLD (no fault), HOLD for 5 s, pat-ctl stop: STOP/OFF;
 #      the frames candump saw from a second socket equal the firmware's frames_sent (ids 1..6) and
-#      frames_received (id 0) from pat-ctl status;
+#      frames_received (id 0) from pat-ctl status, and their sum the frames vcan0 counted as transmitted;
 #   2. pat-ctl hold again, then `ip link set vcan0 down` during HOLD: DAMPING with reason "bus error", retrying the
 #      motors' safe off while the interface is down; when it is up again, OFF with every motor confirmed off;
 #      `ip link set vcan0 up`: the fault stays latched and no motion command (kp or kd > 0) reaches the bus.
@@ -48,10 +48,16 @@ wait_state() {
   return 1
 }
 
-# candump runs under normal scheduling below the SCHED_FIFO firmware and emulator: a 16 MiB receive buffer
-# (SO_RCVBUFFORCE as root) so that it loses no frame while they run.
-candump -D -r 16777216 -L vcan0 > /tmp/firmware-bus.log 2>/dev/null &
+# candump is the independent observer. Under normal scheduling it starved behind the SCHED_FIFO firmware and
+# emulator on a loaded CI host (TCG) and came up 7,260 command frames short (stop 22), so it runs at SCHED_FIFO 85:
+# above the firmware's control thread (80), below the emulated motors (90). -d makes it report the frames its
+# socket dropped (SO_RXQ_OVFL, "DROPCOUNT" lines in its output), -r a 16 MiB receive buffer (SO_RCVBUFFORCE).
+chrt -f 85 candump -d -D -r 16777216 -L vcan0 > /tmp/firmware-bus.log 2>/dev/null &
 dump=$!
+# The kernel's own count of the frames on vcan0 (vcan counts every frame it transmits): a second observer that
+# cannot fall behind.
+tx_packets() { cat /sys/class/net/vcan0/statistics/tx_packets; }
+tx_before=$(tx_packets)
 # The emulator is also the bench's IMU (a pty carrying MIP packets of a robot standing still): imu.device in the
 # bench's configuration points at the link (bench-robot-config.awk).
 imu=$(sed -n '/^\[imu\]/,/^\[/s/^[[:space:]]*device[[:space:]]*=[[:space:]]*\([^ #]*\).*/\1/p' "$config")
@@ -99,13 +105,46 @@ case "$lifecycle" in
 esac
 sent=$(field frames_sent)
 received=$(field frames_received)
+tx_frames=$(( $(tx_packets) - tx_before ))
+# A marker frame (id 7FF, which neither the firmware nor the emulator accepts: both filter in the kernel): once
+# candump has logged it, it has logged or counted as dropped every frame before it (candump reports drops when the
+# next frame arrives).
+cansend vcan0 7FF#
+n=0
+until grep -q ' 7FF#' /tmp/firmware-bus.log; do
+  n=$((n + 1))
+  [ $n -lt 50 ] || { problem "candump did not log the marker frame within 5 s"; break; }
+  sleep 0.1
+done
 commands=$(grep -c ' 00[1-6]#' /tmp/firmware-bus.log)
 replies=$(grep -c ' 000#' /tmp/firmware-bus.log)
-echo "firmware scenario: firmware frames_sent $sent frames_received $received; candump commands $commands replies $replies"
+# candump prints "DROPCOUNT: dropped N CAN frame(s) on 'vcan0' socket (total drops T)"; the last T is the total.
+dropped() { sed -n 's/.*(total drops \([0-9]*\)).*/\1/p' /tmp/firmware-bus.log | tail -1; }
+drops=$(dropped)
+drops=${drops:-0}
+echo "firmware scenario: firmware frames_sent $sent frames_received $received; candump commands $commands replies $replies (dropped by its socket: $drops); vcan0 transmitted $tx_frames"
 echo "firmware scenario: control_thread_allocations $(field control_thread_allocations), transport_errors $(field transport_errors)"
 [ -n "$sent" ] && [ "$sent" -gt 0 ] || fail "frames_sent missing or zero"
-[ "$sent" = "$commands" ] || problem "frames_sent $sent != $commands command frames on the bus"
-[ "$received" = "$replies" ] || problem "frames_received $received != $replies reply frames on the bus"
+# Every frame vcan0 transmitted in this phase is a command from the firmware or a reply from the emulator.
+[ $((commands + replies + drops)) = "$tx_frames" ] ||
+  problem "candump saw $commands + $replies frames and dropped $drops, vcan0 transmitted $tx_frames"
+[ "$drops" = 0 ] || echo "firmware scenario: candump's socket dropped $drops frames (observer overloaded)"
+if [ "$drops" = 0 ]; then
+  [ "$sent" = "$commands" ] || problem "frames_sent $sent != $commands command frames on the bus"
+  [ "$replies" = "$commands" ] || problem "the emulator answered $replies of $commands commands"
+fi
+# The firmware reads the replies to its last tick and to the off sequence (zero torque, exit motor mode: 18 frames
+# in all) for reply_timeout_us each before it closes the bus; later ones are on the bus but never read. Under
+# software emulation they can be late (12 of them in a run on a loaded host).
+unread=$((tx_frames - sent - received))
+echo "firmware scenario: replies on the bus the firmware did not read (they came after it closed the bus): $unread"
+[ "$unread" -ge 0 ] && [ "$unread" -le 18 ] ||
+  problem "$unread replies on the bus were not read (frames_sent $sent, frames_received $received, vcan0 $tx_frames)"
+if [ -n "$problems" ]; then  # where the frames candump missed were: per motor, and the longest silence in its log
+  for id in 1 2 3 4 5 6; do printf 'firmware scenario: candump commands to motor %s: %s\n' $id "$(grep -c " 00$id#" /tmp/firmware-bus.log)"; done
+  awk -F'[()]' '/ 00[1-6]#/ { if (last != "" && $2 - last > gap) { gap = $2 - last; at = $2 } last = $2 }
+                END { printf "firmware scenario: longest gap between command frames in candump log: %.3f s, ending at %s\n", gap, at }' /tmp/firmware-bus.log
+fi
 
 # 2. The interface goes down during HOLD.
 seen=""

@@ -109,7 +109,8 @@ deploy: $(if $(filter 1,$(DRY_RUN)),,package)
 tsan-test: deps
 	@cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE_THREAD=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-tsan -j $(JOBS) --target $(TSAN_TESTS)
-	@cd build-tsan && TSAN_OPTIONS="halt_on_error=1" ctest --output-on-failure -j $(JOBS) -R "$(TSAN_PATTERN)"
+	@cd build-tsan && TSAN_OPTIONS="halt_on_error=1 suppressions=$(CURDIR)/test/sanitizers/tsan.supp" \
+	  ctest --output-on-failure -j $(JOBS) -R "$(TSAN_PATTERN)"
 
 fuzz: build
 	@scripts/fuzz.sh $(FUZZ_SECONDS)

@@ -4,7 +4,7 @@
 add_library(rmpwbc_app STATIC robot_config.cpp operator_channel.cpp nonrealtime_service.cpp pat_robot.cpp
             firmware_run_log.cpp)
 add_library(rmpwbc::app ALIAS rmpwbc_app)
-target_link_libraries(rmpwbc_app PUBLIC rmpwbc_options rmpwbc::locomotion rmpwbc::locomotion_config
+target_link_libraries(rmpwbc_app PUBLIC rmpwbc_options rmpwbc::pat_locomotion rmpwbc::locomotion_config
                       rmpwbc::model_pat rmpwbc::hal_motor rmpwbc::hal_socketcan rmpwbc::hal_unixcan rmpwbc::hal_imu
                       rmpwbc::hal_mocap rmpwbc::hal_rt rmpwbc::hal_alloc rmpwbc::log Threads::Threads)
 

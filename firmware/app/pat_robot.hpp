@@ -23,7 +23,7 @@
 #include "firmware/app/overrun_guard.hpp"
 #include "firmware/app/robot_config.hpp"
 #include "firmware/app/robot_lifecycle.hpp"
-#include "firmware/control/biped_locomotion_controller.hpp"
+#include "firmware/control/pat_locomotion_controller.hpp"
 #include "hal/can/lockstep_transport.hpp"
 #include "hal/imu/serial_imu_port.hpp"
 #include "hal/mocap/udp_mocap_port.hpp"
@@ -38,7 +38,7 @@ namespace rmpwbc::app {
 class PatRobot {
  public:
   using Robot = robots::Pat;
-  using Controller = control::BipedLocomotionController<Robot>;
+  using Controller = control::PatLocomotionController;
   static constexpr int kJoints = Robot::kNumJoints;
   static constexpr int kMpcHorizon = 20;
 

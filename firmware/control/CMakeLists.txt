@@ -9,6 +9,11 @@ add_library(rmpwbc::locomotion ALIAS rmpwbc_locomotion)
 target_link_libraries(rmpwbc_locomotion INTERFACE rmpwbc_options rmpwbc::io rmpwbc::estimation rmpwbc::safety
                       rmpwbc::gait rmpwbc::planning rmpwbc::mpc rmpwbc::wbc)
 
+# Pat's controller, instantiated once (pat_locomotion_controller.hpp says why).
+add_library(rmpwbc_pat_locomotion STATIC pat_locomotion_controller.cpp)
+add_library(rmpwbc::pat_locomotion ALIAS rmpwbc_pat_locomotion)
+target_link_libraries(rmpwbc_pat_locomotion PUBLIC rmpwbc::locomotion rmpwbc::model_pat)
+
 # Start-up: LocomotionConfig from a configuration file.
 add_library(rmpwbc_locomotion_config STATIC locomotion_config_file.cpp)
 add_library(rmpwbc::locomotion_config ALIAS rmpwbc_locomotion_config)

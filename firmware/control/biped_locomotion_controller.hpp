@@ -118,72 +118,8 @@ class BipedLocomotionController {
     return started_ && mpc_outstanding_ && !held_valid_ && tick_ >= mpc_due_tick_;
   }
 
-  // One control tick.
-  ControllerResult update(const Sensors& sensors_in, Commands& commands) {
-    const double t = 1e-9 * static_cast<double>(sensors_in.timestamp_ns);
-    Status& st = status_;
-    st.time = t;
-    st.footstep_planned = false;
-    st.mpc_solved = false;
-    st.mpc_applied = false;
-    request_posted_ = false;
-    commands.timestamp_ns = sensors_in.timestamp_ns;
-
-    // Untrusted sensor values are flagged and replaced by the last good ones before anything reads them.
-    checked_sensors_ = sensors_in;
-    sensor_monitor_.check(checked_sensors_);
-    const Sensors& sensors = checked_sensors_;
-    if (supervisor_.status().state != safety::SafetyState::kRunning) return holdSafeState(sensors, commands);
-    if (!started_) start(sensors);
-    const gait::GaitState& gs = gait_.update(t, pending_command_);
-    pending_command_ = gait::GaitCommand{};
-    std::array<bool, kFeet> contact{};
-    for (int f = 0; f < kFeet; ++f) contact[f] = gs.feet[f].in_contact;
-
-    const Estimate& e = estimate(sensors, contact);
-    Wbc::computeModel(data_, e.q, e.v);
-    Robot::computeCenterOfMass(data_);
-
-    updateSwings(gs, t, e);
-    updateMpc(gs, e, st);
-    buildWbcCommand(gs, e, t);
-    wbc_.update(data_, wbc_command_, wbc_output_);
-    const bool wbc_ok = wbc_output_.status.result == Wbc::Result::kOk;
-    writeJointCommands(gs, e, commands);
-
-    safety::SafetyInputs<kFeet> inputs;
-    inputs.base_height = e.base_position.z();
-    inputs.roll = e.roll;
-    inputs.pitch = e.pitch;
-    for (int f = 0; f < kFeet; ++f) {
-      // Only a fully loaded foot must be on the ground; in transitions the foot may still be lifting or landing.
-      inputs.foot_should_be_in_contact[f] = gs.feet[f].in_contact && gs.feet[f].load_factor >= 1.0;
-      inputs.foot_height[f] = data_.foot_position[f].z();
-    }
-    inputs.controller_ok = wbc_ok;
-    inputs.estimate_finite = e.base_position.allFinite() && e.base_velocity.allFinite() && e.q.allFinite() &&
-                             e.v.allFinite();
-    inputs.base_speed = e.base_velocity.norm();
-    const safety::SafetyState safety = supervisor_.update(sensors, inputs, commands);
-
-    for (int f = 0; f < kFeet; ++f) {
-      st.in_contact[f] = contact[f];
-      st.wbc_force[f] = wbc_output_.reaction_force[f];
-    }
-    st.phase = gs.phase;
-    st.swing_count = gs.swing_count;
-    st.min_collision_distance = wbc_output_.status.min_collision_distance;
-    st.active_collision_rmps = wbc_output_.status.active_collision_pairs;
-    st.qp_iterations = wbc_output_.status.qp_iterations;
-    st.floating_base_residual = wbc_output_.status.floating_base_residual;
-    st.safety = safety;
-    st.fault = supervisor_.status().reason;
-    st.result = safety != safety::SafetyState::kRunning ? ControllerResult::kSafetyStop
-                : wbc_ok                                ? ControllerResult::kOk
-                                                        : ControllerResult::kWbcFailed;
-    ++tick_;
-    return st.result;
-  }
+  // One control tick (defined below the class: see the comment there).
+  ControllerResult update(const Sensors& sensors_in, Commands& commands);
 
   [[nodiscard]] const Status& status() const { return status_; }
   [[nodiscard]] const Estimate& stateEstimate() const { return estimate_used_; }
@@ -210,61 +146,7 @@ class BipedLocomotionController {
     return st.result;
   }
 
-  const char* applyConfig(const LocomotionConfig& c) {
-    if (gait::GaitScheduler::validate(c.gait) != gait::ConfigError::kNone) {
-      return gait::toString(gait::GaitScheduler::validate(c.gait));
-    }
-    if (const planning::TvrError e = planning::TvrPlanner::validate(c.tvr); e != planning::TvrError::kNone) {
-      // Name the region's own problem: "invalid stepping region" alone does not say which limit is wrong.
-      return e == planning::TvrError::kBadRegion ? planning::toString(planning::validate(c.tvr.region))
-                                                 : planning::toString(e);
-    }
-    if (!planning::SwingTrajectory::validate(c.swing)) return "invalid swing trajectory parameters";
-    if (!(c.body_height > 0.1 && c.body_height < 1.0)) return "body_height must lie in (0.1, 1.0) m";
-    if (!(c.weight_shift_com_offset >= 0.0 && c.weight_shift_kp >= 0.0 && c.weight_shift_kd >= 0.0)) {
-      return "weight_shift_offset, weight_shift_kp and weight_shift_kd must be finite and >= 0";
-    }
-    if (c.mpc_period_ticks < 1) return "mpc_period_ticks must be >= 1";
-    // One request in flight at a time: a result must be due before the next request is posted.
-    if (c.mpc_latency_ticks < 0 || c.mpc_latency_ticks >= c.mpc_period_ticks) {
-      return "mpc latency_ticks must lie in [0, period_ticks - 1]";
-    }
-    if (c.num_collision_pairs < 0 || c.num_collision_pairs > kMaxCollisionPairs) {
-      return "too many collision pairs for this build";
-    }
-    // Validated without building a controller or an MPC on the stack (the MPC alone is about 1 MB).
-    if (c.wbc.hierarchy_size < 0 || c.wbc.hierarchy_size > wbc::kMaxHierarchyLevels) {
-      return "invalid whole-body controller configuration (hierarchy size)";
-    }
-    if (const mpc::MpcConfigError e = Mpc::validate(c.mpc, c.srb); e != mpc::MpcConfigError::kNone) {
-      return mpc::toString(e);
-    }
-    config_ = c;
-    gait_.reset();
-    gait_.setParameters(c.gait);
-    tvr_.setParameters(c.tvr);
-    for (auto& s : swing_) s.setParameters(c.swing);
-    wbc_.setConfig(c.wbc);
-    mpc_.setParameters(c.mpc, c.srb);
-    estimator_.setSettings(c.estimator);
-    supervisor_.setLimits(c.safety);
-    std::array<double, kJoints> velocity_limits{};
-    for (int j = 0; j < kJoints; ++j) {
-      velocity_limits[j] = c.safety_velocity_margin * Robot::kDescription.bodies[j + 1].velocity_limit;
-    }
-    supervisor_.setJointVelocityLimits(velocity_limits);
-    std::array<double, kJoints> lower{}, upper{}, effort{};
-    for (int j = 0; j < kJoints; ++j) {
-      lower[j] = Robot::kDescription.bodies[j + 1].position_lower;
-      upper[j] = Robot::kDescription.bodies[j + 1].position_upper;
-      effort[j] = Robot::kDescription.bodies[j + 1].effort_limit;
-    }
-    supervisor_.setJointPositionLimits(lower, upper);
-    supervisor_.setJointEffortLimits(effort);
-    sensor_monitor_.reset();
-    started_ = false;
-    return nullptr;
-  }
+  const char* applyConfig(const LocomotionConfig& c);
 
   // First tick: the base height from the legs (both feet on flat ground), or motion capture when present.
   void start(const Sensors& sensors) {
@@ -638,5 +520,134 @@ class BipedLocomotionController {
   double ground_height_ = 0.0;  // m, foot-centre height of a foot on the ground (the stance foot's, at lift-off)
   int ticks_since_mpc_ = 0;
 };
+
+
+// update() and applyConfig() are defined outside the class so that they are not inline: a translation unit that
+// sees an explicit instantiation declaration (pat_locomotion_controller.hpp) then instantiates neither them nor
+// the estimator, MPC and whole-body controller they call, and the controller is compiled once per robot.
+template <class Robot, int kMaxCollisionPairs, int kMpcHorizon>
+ControllerResult BipedLocomotionController<Robot, kMaxCollisionPairs, kMpcHorizon>::update(const Sensors& sensors_in,
+                                                                                         Commands& commands) {
+  const double t = 1e-9 * static_cast<double>(sensors_in.timestamp_ns);
+  Status& st = status_;
+  st.time = t;
+  st.footstep_planned = false;
+  st.mpc_solved = false;
+  st.mpc_applied = false;
+  request_posted_ = false;
+  commands.timestamp_ns = sensors_in.timestamp_ns;
+
+  // Untrusted sensor values are flagged and replaced by the last good ones before anything reads them.
+  checked_sensors_ = sensors_in;
+  sensor_monitor_.check(checked_sensors_);
+  const Sensors& sensors = checked_sensors_;
+  if (supervisor_.status().state != safety::SafetyState::kRunning) return holdSafeState(sensors, commands);
+  if (!started_) start(sensors);
+  const gait::GaitState& gs = gait_.update(t, pending_command_);
+  pending_command_ = gait::GaitCommand{};
+  std::array<bool, kFeet> contact{};
+  for (int f = 0; f < kFeet; ++f) contact[f] = gs.feet[f].in_contact;
+
+  const Estimate& e = estimate(sensors, contact);
+  Wbc::computeModel(data_, e.q, e.v);
+  Robot::computeCenterOfMass(data_);
+
+  updateSwings(gs, t, e);
+  updateMpc(gs, e, st);
+  buildWbcCommand(gs, e, t);
+  wbc_.update(data_, wbc_command_, wbc_output_);
+  const bool wbc_ok = wbc_output_.status.result == Wbc::Result::kOk;
+  writeJointCommands(gs, e, commands);
+
+  safety::SafetyInputs<kFeet> inputs;
+  inputs.base_height = e.base_position.z();
+  inputs.roll = e.roll;
+  inputs.pitch = e.pitch;
+  for (int f = 0; f < kFeet; ++f) {
+    // Only a fully loaded foot must be on the ground; in transitions the foot may still be lifting or landing.
+    inputs.foot_should_be_in_contact[f] = gs.feet[f].in_contact && gs.feet[f].load_factor >= 1.0;
+    inputs.foot_height[f] = data_.foot_position[f].z();
+  }
+  inputs.controller_ok = wbc_ok;
+  inputs.estimate_finite = e.base_position.allFinite() && e.base_velocity.allFinite() && e.q.allFinite() &&
+                           e.v.allFinite();
+  inputs.base_speed = e.base_velocity.norm();
+  const safety::SafetyState safety = supervisor_.update(sensors, inputs, commands);
+
+  for (int f = 0; f < kFeet; ++f) {
+    st.in_contact[f] = contact[f];
+    st.wbc_force[f] = wbc_output_.reaction_force[f];
+  }
+  st.phase = gs.phase;
+  st.swing_count = gs.swing_count;
+  st.min_collision_distance = wbc_output_.status.min_collision_distance;
+  st.active_collision_rmps = wbc_output_.status.active_collision_pairs;
+  st.qp_iterations = wbc_output_.status.qp_iterations;
+  st.floating_base_residual = wbc_output_.status.floating_base_residual;
+  st.safety = safety;
+  st.fault = supervisor_.status().reason;
+  st.result = safety != safety::SafetyState::kRunning ? ControllerResult::kSafetyStop
+              : wbc_ok                                ? ControllerResult::kOk
+                                                      : ControllerResult::kWbcFailed;
+  ++tick_;
+  return st.result;
+}
+
+template <class Robot, int kMaxCollisionPairs, int kMpcHorizon>
+const char* BipedLocomotionController<Robot, kMaxCollisionPairs, kMpcHorizon>::applyConfig(const LocomotionConfig& c) {
+  if (gait::GaitScheduler::validate(c.gait) != gait::ConfigError::kNone) {
+    return gait::toString(gait::GaitScheduler::validate(c.gait));
+  }
+  if (const planning::TvrError e = planning::TvrPlanner::validate(c.tvr); e != planning::TvrError::kNone) {
+    // Name the region's own problem: "invalid stepping region" alone does not say which limit is wrong.
+    return e == planning::TvrError::kBadRegion ? planning::toString(planning::validate(c.tvr.region))
+                                               : planning::toString(e);
+  }
+  if (!planning::SwingTrajectory::validate(c.swing)) return "invalid swing trajectory parameters";
+  if (!(c.body_height > 0.1 && c.body_height < 1.0)) return "body_height must lie in (0.1, 1.0) m";
+  if (!(c.weight_shift_com_offset >= 0.0 && c.weight_shift_kp >= 0.0 && c.weight_shift_kd >= 0.0)) {
+    return "weight_shift_offset, weight_shift_kp and weight_shift_kd must be finite and >= 0";
+  }
+  if (c.mpc_period_ticks < 1) return "mpc_period_ticks must be >= 1";
+  // One request in flight at a time: a result must be due before the next request is posted.
+  if (c.mpc_latency_ticks < 0 || c.mpc_latency_ticks >= c.mpc_period_ticks) {
+    return "mpc latency_ticks must lie in [0, period_ticks - 1]";
+  }
+  if (c.num_collision_pairs < 0 || c.num_collision_pairs > kMaxCollisionPairs) {
+    return "too many collision pairs for this build";
+  }
+  // Validated without building a controller or an MPC on the stack (the MPC alone is about 1 MB).
+  if (c.wbc.hierarchy_size < 0 || c.wbc.hierarchy_size > wbc::kMaxHierarchyLevels) {
+    return "invalid whole-body controller configuration (hierarchy size)";
+  }
+  if (const mpc::MpcConfigError e = Mpc::validate(c.mpc, c.srb); e != mpc::MpcConfigError::kNone) {
+    return mpc::toString(e);
+  }
+  config_ = c;
+  gait_.reset();
+  gait_.setParameters(c.gait);
+  tvr_.setParameters(c.tvr);
+  for (auto& s : swing_) s.setParameters(c.swing);
+  wbc_.setConfig(c.wbc);
+  mpc_.setParameters(c.mpc, c.srb);
+  estimator_.setSettings(c.estimator);
+  supervisor_.setLimits(c.safety);
+  std::array<double, kJoints> velocity_limits{};
+  for (int j = 0; j < kJoints; ++j) {
+    velocity_limits[j] = c.safety_velocity_margin * Robot::kDescription.bodies[j + 1].velocity_limit;
+  }
+  supervisor_.setJointVelocityLimits(velocity_limits);
+  std::array<double, kJoints> lower{}, upper{}, effort{};
+  for (int j = 0; j < kJoints; ++j) {
+    lower[j] = Robot::kDescription.bodies[j + 1].position_lower;
+    upper[j] = Robot::kDescription.bodies[j + 1].position_upper;
+    effort[j] = Robot::kDescription.bodies[j + 1].effort_limit;
+  }
+  supervisor_.setJointPositionLimits(lower, upper);
+  supervisor_.setJointEffortLimits(effort);
+  sensor_monitor_.reset();
+  started_ = false;
+  return nullptr;
+}
 
 }  // namespace rmpwbc::control

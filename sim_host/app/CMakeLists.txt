@@ -9,7 +9,7 @@ add_library(rmpwbc_pat_scenarios STATIC pat_scenarios.cpp pat_locomotion_scenari
             pat_push_sweep_branching.cpp pat_push_sweep_command.cpp pat_push_sweep_figures.cpp
             pat_push_sweep_outputs.cpp pat_fault_injection.cpp pat_run_log.cpp)
 add_library(rmpwbc::pat_scenarios ALIAS rmpwbc_pat_scenarios)
-target_link_libraries(rmpwbc_pat_scenarios PUBLIC rmpwbc::sim rmpwbc::sim_stand rmpwbc::sim_plot rmpwbc::model_pat
+target_link_libraries(rmpwbc_pat_scenarios PUBLIC rmpwbc::sim rmpwbc::sim_stand rmpwbc::sim_plot rmpwbc::pat_locomotion
                       rmpwbc::locomotion_config rmpwbc::log rmpwbc_progress_line Threads::Threads)
 # pat-sim finds Pat's tuned configuration wherever it is started from.
 target_compile_definitions(rmpwbc_pat_scenarios PRIVATE

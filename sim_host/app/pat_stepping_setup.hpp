@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "firmware/control/biped_locomotion_controller.hpp"
+#include "firmware/control/pat_locomotion_controller.hpp"
 #include "hal/motor/joint_mapping.hpp"
 #include "rmpwbc/robots/pat_model.hpp"
 #include "sim_host/simulation/mit_bus_actuation.hpp"
@@ -18,7 +18,7 @@ namespace rmpwbc::sim {
 
 using Pat = robots::Pat;
 using PatSimulation = sim::Simulation<7, 10, 4, 2>;
-using PatController = control::BipedLocomotionController<Pat>;
+using PatController = control::PatLocomotionController;
 
 // Initial joint posture: hip abduction (rad, left leg; the right mirrors it), knee (rad). The hip flexion is
 // solved so the feet sit under the CoM: a point-foot stance has no ankle to hold the CoM anywhere else.

@@ -3,4 +3,4 @@ rmpwbc_add_test(test_robot_lifecycle SOURCES test_robot_lifecycle.cpp LIBS rmpwb
 rmpwbc_add_test(test_overrun_guard SOURCES test_overrun_guard.cpp LIBS rmpwbc::app LABELS app)
 # The MPC thread in the closed loop (and ThreadSanitizer's test of the control/MPC hand-off).
 rmpwbc_add_test(test_mpc_worker SOURCES test_mpc_worker.cpp
-                LIBS rmpwbc::app rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim LABELS app)
+                LIBS rmpwbc::app rmpwbc::locomotion_config rmpwbc::pat_locomotion rmpwbc::sim LABELS app)

@@ -1,9 +1,9 @@
 # Closed loop against the ODE simulation: 10 s of stepping in place, and a zero-allocation tick.
 rmpwbc_add_test(test_locomotion_controller SOURCES test_locomotion_controller.cpp
-                LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim LABELS control)
+                LIBS rmpwbc::locomotion_config rmpwbc::pat_locomotion rmpwbc::sim LABELS control)
 # Development probe (not a test): prints a trace of a run; see locomotion_probe.cpp for its arguments.
 add_executable(locomotion_probe locomotion_probe.cpp)
-target_link_libraries(locomotion_probe PRIVATE rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim)
+target_link_libraries(locomotion_probe PRIVATE rmpwbc::locomotion_config rmpwbc::pat_locomotion rmpwbc::sim)
 # The paper's Fig. 4(b) push in closed loop: baseline falls, no-avoidance collides, proposed crosses safely.
 rmpwbc_add_test(test_push_recovery SOURCES test_push_recovery.cpp LIBS rmpwbc::pat_scenarios LABELS control)
 # The push-recovery sweep (pat-sim sweep) on a tiny grid: thread-count independence, Table I ratios, bad specs.
@@ -15,7 +15,7 @@ rmpwbc_add_test(test_progress_line SOURCES test_progress_line.cpp LIBS rmpwbc::p
 # The tick's instruction budget under callgrind (Release builds with valgrind only: sanitizers and Debug code
 # execute different instructions). Budgets and how they were set: firmware/control/README.md ("Instruction budget").
 add_executable(tick_instruction_profile tick_instruction_profile.cpp)
-target_link_libraries(tick_instruction_profile PRIVATE rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim)
+target_link_libraries(tick_instruction_profile PRIVATE rmpwbc::locomotion_config rmpwbc::pat_locomotion rmpwbc::sim)
 target_compile_definitions(tick_instruction_profile PRIVATE RMPWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_program(RMPWBC_VALGRIND valgrind)
 if(RMPWBC_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RMPWBC_SANITIZE AND NOT RMPWBC_MARCH)
@@ -37,7 +37,7 @@ add_test(NAME SlurmPushSweep COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm/test-lo
 set_tests_properties(SlurmPushSweep PROPERTIES LABELS "control;slurm" SKIP_RETURN_CODE 77 TIMEOUT 600)
 # The MPC solved outside the controller (pat-firmware's MPC thread) equals the inline closed loop bit for bit.
 rmpwbc_add_test(test_mpc_handoff SOURCES test_mpc_handoff.cpp
-                LIBS rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::sim LABELS control)
+                LIBS rmpwbc::locomotion_config rmpwbc::pat_locomotion rmpwbc::sim LABELS control)
 # pat-sim's command line (issue 18): every misread, ignored or hanging input of the issue is a clear exit-2 error.
 rmpwbc_add_test(test_pat_sim_command_line SOURCES test_pat_sim_command_line.cpp LABELS control)
 target_compile_definitions(test_pat_sim_command_line PRIVATE RMPWBC_PAT_SIM="$<TARGET_FILE:pat-sim>")
@@ -46,4 +46,4 @@ add_dependencies(test_pat_sim_command_line pat-sim)
 rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwbc::pat_scenarios LABELS control)
 # Development probe (not a test): the shank collision RMP's terms in a push's crossing step; see crossing_probe.cpp.
 add_executable(crossing_probe crossing_probe.cpp)
-target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::model_pat rmpwbc::pat_scenarios rmpwbc::sim)
+target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::pat_scenarios rmpwbc::sim)

@@ -175,6 +175,7 @@ void PatRobot::tick(std::int64_t now_ns, bool shutdown) {
   now_ns_ = now_ns;
   record_.command = OperatorCommand::kNone;
   const std::int64_t t0 = hal::rt::MonotonicClock::nowNs();
+  controller_fault_flags_ = 0;
   readSensors(now_ns);
   const std::int64_t t1 = hal::rt::MonotonicClock::nowNs();
 
@@ -415,6 +416,7 @@ void PatRobot::actStep() {
   exchangeMpc();
   if (lifecycle_.state() != LifecycleState::kStep) return;  // the MPC thread failed
   controller_->update(sensors_, commands_out_);
+  controller_fault_flags_ = controller_->checkedSensors().fault_flags;
   if (const auto* request = controller_->newMpcRequest()) static_cast<void>(mpc_.post(*request));
   const auto& st = controller_->status();
   if (st.safety != safety::SafetyState::kRunning) {
@@ -542,7 +544,8 @@ void PatRobot::publishRecord() {
     r.kd[i] = c.kd;
     r.tau_ff[i] = c.tau_ff;
   }
-  r.fault_flags = sensors_.fault_flags;
+  // The drivers' bits, and on a tick the controller ran the bits its sensor monitor added.
+  r.fault_flags = sensors_.fault_flags | controller_fault_flags_;
   const Eigen::Quaterniond& q = sensors_.imu.orientation;
   r.imu_quaternion = {q.w(), q.x(), q.y(), q.z()};
   copyVector<3>(r.imu_gyro, sensors_.imu.angular_velocity);

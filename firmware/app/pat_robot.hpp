@@ -106,6 +106,7 @@ class PatRobot {
   std::int64_t state_entry_tick_ = 0;
   std::uint32_t seen_transitions_ = 0;
   bool step_commanded_ = false;
+  std::uint32_t controller_fault_flags_ = 0;  // the controller's checked frame's bits, on a tick it ran (tick log)
   bool bus_open_ = false;
   bool shutting_down_ = false;
   std::uint64_t allocations_at_start_ = 0;

@@ -122,6 +122,9 @@ class BipedLocomotionController {
   ControllerResult update(const Sensors& sensors_in, Commands& commands);
 
   [[nodiscard]] const Status& status() const { return status_; }
+  // The sensor frame as this tick's update() used it: the sensor monitor's fault bits added, untrusted values
+  // replaced by the last good ones (a log shows what the controller judged, not only what the drivers read).
+  [[nodiscard]] const Sensors& checkedSensors() const { return checked_sensors_; }
   [[nodiscard]] const Estimate& stateEstimate() const { return estimate_used_; }
   [[nodiscard]] const gait::GaitState& gaitState() const { return gait_.state(); }
   [[nodiscard]] const typename Wbc::Output& wbcOutput() const { return wbc_output_; }

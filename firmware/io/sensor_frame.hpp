@@ -22,6 +22,7 @@ enum SensorFault : std::uint32_t {
   kFaultImuFrozen = 1u << 7,       // the IMU repeats an identical sample (a hung sensor or driver)
   kFaultJointInvalid = 1u << 8,    // a joint position, velocity or torque is NaN or Inf
   kFaultJointVelocitySaturated = 1u << 9,  // the reply's velocity is at its full-scale code: true value unknown
+  kFaultJointVelocityImplausible = 1u << 10,  // a full-scale velocity the joint's position does not follow
 };
 
 struct ImuSample {

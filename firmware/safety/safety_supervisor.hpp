@@ -114,15 +114,16 @@ class SafetySupervisor {
     if (inputs.stop_requested) return FaultReason::kExternalStop;
     constexpr std::uint32_t kSensorFaults = io::kFaultJointStale | io::kFaultJointReported | io::kFaultImuStale |
                                             io::kFaultImuInvalid | io::kFaultBusError | io::kFaultImuFrozen |
-                                            io::kFaultJointInvalid;
+                                            io::kFaultJointInvalid | io::kFaultJointVelocityImplausible;
     status_.sensor_fault_ticks = (sensors.fault_flags & kSensorFaults) != 0 ? status_.sensor_fault_ticks + 1 : 0;
     if (status_.sensor_fault_ticks > limits_.max_sensor_fault_ticks) return FaultReason::kSensorFault;
     status_.controller_fault_ticks = inputs.controller_ok ? 0 : status_.controller_fault_ticks + 1;
     if (status_.controller_fault_ticks > limits_.max_controller_fault_ticks) return FaultReason::kControllerFault;
     // A velocity reading at the MIT reply's full-scale code (the driver's kFaultJointVelocitySaturated: the joint
-    // is at least that fast) is recorded, not a stop: in the simulator's recoverable 30 N pushes a swing knee
+    // is at least that fast) is not a stop by itself: in the simulator's recoverable 30 N pushes a swing knee
     // reaches its motor's reportable speed (16.5 rad/s) for more than 10 ms, and stopping there made Pat fall.
-    // How long a saturated reading may last before it is a fault is open (issue 18).
+    // One that the joint's position does not follow is a sensor fault (sensor_monitor.hpp, above); a joint that
+    // does run away is stopped by its position limit (below).
     // NaN compares false everywhere, so each limit is written to fail on NaN as well.
     if (!inputs.estimate_finite || !(inputs.base_speed <= limits_.max_base_speed)) {
       return FaultReason::kEstimatorDivergence;

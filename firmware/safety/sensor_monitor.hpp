@@ -4,12 +4,19 @@
 // that is lost or non-finite. The reaction is to hold the last good value in the frame (so NaN never reaches the
 // estimator) and to raise the fault bit; the safety supervisor decides, from the bits, when to stop.
 //
+// A velocity at the MIT reply's full-scale code (kFaultJointVelocitySaturated, set by the driver) says only "at
+// least this fast", and no joint limit lies below what the reply can encode, so the reading alone cannot be
+// judged. Its position can: a joint that really moves at least at full scale for saturated_window travels at
+// least that speed times the time, and one that travels less than saturated_travel_fraction of it has a velocity
+// field that is wrong (a corrupt reply, a motor's broken velocity estimate): kFaultJointVelocityImplausible.
+//
 // Why frozen detection works: every real IMU sample carries noise in its last bits, so two bit-identical samples
 // in a row are already rare and kFrozenTicks of them mean a hung sensor or driver that re-delivers its last
 // packet. Why motion capture only degrades: the controller can walk without it (the estimator's velocity is used
 // instead), so a lost mocap is flagged but never stops the robot.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -26,6 +33,12 @@ struct SensorMonitorLimits {
   double quaternion_tolerance = 1e-3;   // | |q| - 1 |
   int frozen_ticks = 10;                // bit-identical IMU samples in a row (20 ms at 500 Hz)
   double max_mocap_position = 100.0;    // m from the origin: beyond any motion-capture volume
+  // A saturated velocity is judged once it has lasted this long (5 ticks at 500 Hz: a swing knee of Pat's
+  // recoverable 30 N pushes reads full scale for longer, and moves accordingly).
+  double saturated_window = 0.010;      // s
+  // ... against this fraction of the travel it implies: the motor's velocity estimate lags its position by a
+  // filter's delay, so a joint that stops inside the window still shows most of the travel.
+  double saturated_travel_fraction = 0.5;
 };
 
 template <int kJoints>
@@ -39,6 +52,8 @@ class SensorMonitor {
     have_good_joints_ = false;
     identical_imu_ticks_ = 0;
     have_previous_imu_ = false;
+    saturated_.fill(SaturatedRun{});
+    have_previous_time_ = false;
   }
 
   // Sets fault bits in `frame` and replaces untrusted IMU and joint values by the last good ones; invalid mocap
@@ -99,6 +114,36 @@ class SensorMonitor {
     last_position_ = frame.joint_position;
     last_velocity_ = frame.joint_velocity;
     have_good_joints_ = true;
+    checkSaturatedVelocities(frame);
+  }
+
+  // Per joint, over a run of saturated readings: the travel the readings imply (their integral over the frames'
+  // time steps) against the position's change since the run began.
+  void checkSaturatedVelocities(Sensors& frame) {
+    const double dt = have_previous_time_ ? 1e-9 * static_cast<double>(frame.timestamp_ns - previous_time_ns_) : 0.0;
+    previous_time_ns_ = frame.timestamp_ns;
+    have_previous_time_ = true;
+    for (int j = 0; j < kJoints; ++j) {
+      SaturatedRun& run = saturated_[static_cast<std::size_t>(j)];
+      if ((frame.joint_fault[j] & io::kFaultJointVelocitySaturated) == 0) {
+        run.active = false;
+        continue;
+      }
+      if (!run.active) {
+        run = SaturatedRun{true, frame.timestamp_ns, frame.joint_position[j], 0.0};
+        continue;
+      }
+      if (dt > 0.0) run.implied_travel += frame.joint_velocity[j] * dt;
+      // In whole nanoseconds, so that the tick a run is first judged on does not depend on rounding.
+      const auto window_ns = static_cast<std::int64_t>(std::llround(limits_.saturated_window * 1e9));
+      if (frame.timestamp_ns - run.start_ns < window_ns) continue;
+      const double travel = frame.joint_position[j] - run.start_position;
+      const double along = run.implied_travel >= 0.0 ? travel : -travel;
+      if (!(along >= limits_.saturated_travel_fraction * std::abs(run.implied_travel))) {
+        frame.joint_fault[j] |= io::kFaultJointVelocityImplausible;
+        frame.fault_flags |= io::kFaultJointVelocityImplausible;
+      }
+    }
   }
 
   void checkMocap(Sensors& frame) {
@@ -138,6 +183,15 @@ class SensorMonitor {
   typename Sensors::JointVector last_position_ = Sensors::JointVector::Zero();
   typename Sensors::JointVector last_velocity_ = Sensors::JointVector::Zero();
   bool have_good_joints_ = false;
+  struct SaturatedRun {
+    bool active = false;
+    std::int64_t start_ns = 0;
+    double start_position = 0.0;
+    double implied_travel = 0.0;  // rad, the integral of the saturated readings
+  };
+  std::array<SaturatedRun, static_cast<std::size_t>(kJoints)> saturated_{};
+  std::int64_t previous_time_ns_ = 0;
+  bool have_previous_time_ = false;
 };
 
 }  // namespace rmpwbc::safety

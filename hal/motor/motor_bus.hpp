@@ -14,7 +14,7 @@
 //              then drains whatever else is queued without waiting (bounded); the newest reply per motor wins.
 //              A motor with no reply this tick keeps its last value and gets kFaultJointStale; a reply with a
 //              non-zero error code gives kFaultJointReported; a reply whose velocity field is at its full-scale
-//              code gives kFaultJointVelocitySaturated (the supervisor's velocity check takes it as "too fast").
+//              code gives kFaultJointVelocitySaturated (the controller's sensor monitor checks it against the position).
 // write()      converts each joint command to its motor's output side, clamps, packs and sends one frame per
 //              motor. A disabled joint, or one whose command is not finite, is sent the zero-torque command.
 // deactivate() sends zero torque, then "exit motor mode", to every motor.

@@ -47,6 +47,11 @@ class SensorFault final : public PatSimulation::SensorFaultHook {
         break;
       case FaultClass::kJointPositionLimit: f.joint_position[2] += 3.0; break;  // a slipped knee encoder
       case FaultClass::kJointVelocityLimit: f.joint_velocity[0] = 200.0; break;
+      case FaultClass::kJointVelocityImplausible:  // the reply's velocity field stuck at full scale
+        f.joint_velocity[0] = 50.0;
+        f.joint_fault[0] |= io::kFaultJointVelocitySaturated;
+        f.fault_flags |= io::kFaultJointVelocitySaturated;
+        break;
       case FaultClass::kTorqueSaturation:  // the left hip reports its effort limit (a jammed joint)
         f.joint_torque[1] = Pat::kDescription.bodies[2].effort_limit;
         break;
@@ -196,7 +201,12 @@ const std::vector<FaultClassInfo>& faultClasses() {
        FaultReason::kJointVelocityLimit,
        "not injectable from outside: the fastest velocity an MIT reply can encode (AK60-6 50 rad/s, AK80-9 25.64 "
        "rad/s, 16.5 rad/s at the knee) is below every joint's limit (1.5 x URDF: 67.5, 33.75, 21.7 rad/s); a reply "
-       "at full scale is flagged (0x200), not a stop (see below)"},
+       "at full scale is flagged (0x200), not a stop by itself (next row)"},
+      {FaultClass::kJointVelocityImplausible, "joint-velocity-implausible",
+       "left abduction velocity reads its motor's full scale (50 rad/s, flagged saturated) while the joint barely "
+       "moves: the position does not follow for 10 ms",
+       true, FaultReason::kSensorFault,
+       "Hil.joint-velocity-implausible (motor 1's reply with its velocity field at the full-scale code)"},
       {FaultClass::kTorqueSaturation, "torque-saturation", "left hip reports its effort limit continuously", true,
        FaultReason::kTorqueSaturation, "Hil.torque-limit (the reply's torque at its full-scale code, 18 N m)"},
   };

@@ -36,6 +36,7 @@ enum class FaultClass {
   kQpFailing,
   kJointPositionLimit,
   kJointVelocityLimit,
+  kJointVelocityImplausible,
   kTorqueSaturation,
 };
 

@@ -7,8 +7,7 @@
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
 #            mocap-nan | config-errors | mcap-log | all-motors-silent | motor-error-code | bus-off | can-closed |
 #            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun | bus-off-retry |
-#            can-closed-sigterm |
-#            joint-velocity-limit (not registered in ctest: the firmware flags a full-scale velocity, does not stop)
+#            can-closed-sigterm | joint-velocity-implausible
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
 build=$1 src=$2 scenario=$3
@@ -268,7 +267,7 @@ case $scenario in
     echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
     check "damping then one exit-motor-mode frame per motor: $line"
     ;;
-  all-motors-silent|motor-error-code|bus-off|joint-full-scale|imu-nan|encoder-slip|torque-limit|joint-velocity-limit)
+  all-motors-silent|motor-error-code|bus-off|joint-full-scale|imu-nan|encoder-slip|torque-limit|joint-velocity-implausible)
     # Faults the firmware must stop for, injected at 1.5 s: in the left swing of the shipped gait (1.439-1.685 s),
     # the phase the in-process table's rows are injected in.
     make_configs 100 "$src/sim_host/config/pat.cfg"
@@ -281,8 +280,8 @@ case $scenario in
       encoder-slip) fault=encoder-slip:3; reason="controller safety stop: joint position limit" ;;
       torque-limit) fault=torque-limit:2; reason="controller safety stop: sustained torque saturation" ;;
       # Motor 1, the left abduction's AK60-6: its velocity field at full scale decodes to 50 rad/s, inside the
-      # joint's 67.5 rad/s limit; the driver's saturation flag is what trips.
-      joint-velocity-limit) fault=velocity-full-scale:1; reason="controller safety stop: joint velocity limit" ;;
+      # joint's 67.5 rad/s limit, and the joint does not move accordingly: the sensor monitor's check trips.
+      joint-velocity-implausible) fault=velocity-full-scale:1; reason="controller safety stop: sensor fault" ;;
     esac
     start --duration 3 --fault "$fault@1.5"; finish
     cat "$work/sim.out"
@@ -326,17 +325,19 @@ case $scenario in
         delay=$(( stop - $(fault_tick 1.5) ))
         [ "$delay" -ge 99 ] && [ "$delay" -le 104 ] || fail "stopped $delay ticks after the fault (expected 101 +- 2)"
         check "stopped $delay ticks (2 ms each) after the torque reached its limit: after the 0.2 s tolerance" ;;
-      joint-velocity-limit)
+      joint-velocity-implausible)
         # Column qd0 (left abduction velocity) and fault_flags of the tick log's first DAMPING row: the decoded
-        # 50 rad/s and the saturation flag 0x200. The stop comes after the supervisor's tolerance (5 ticks).
+        # 50 rad/s, the saturation flag 0x200 and the implausibility flag 0x400. The stop comes after the sensor
+        # monitor's 10 ms window (5 ticks) and the supervisor's sensor-fault tolerance (5 ticks more).
         row=$(awk -F, 'NR > 2 && $3 == "DAMPING" { print $14, $4; exit }' "$work/pat-firmware.csv")
         qd=${row% *}; flags=${row#* }
         [ "$qd" = 50 ] || fail "the tick log's left abduction velocity at the stop is '$qd' (expected 50)"
         [ $(( flags & 512 )) -ne 0 ] || fail "the tick log's fault_flags $flags lack the velocity saturation bit 0x200"
+        [ $(( flags & 1024 )) -ne 0 ] || fail "the tick log's fault_flags $flags lack the implausible velocity bit 0x400"
         stop=$(sed -n 's/^lifecycle: tick \([0-9]*\): STEP -> DAMPING.*/\1/p' "$work/fw.out")
         delay=$(( stop - $(fault_tick 1.5) ))
-        [ "$delay" -ge 4 ] && [ "$delay" -le 9 ] || fail "stopped $delay ticks after the fault (expected 6 +- 2)"
-        check "the firmware decoded left abduction qd = $qd rad/s (below its 67.5 rad/s limit) flagged saturated (fault_flags $flags); stopped $delay ticks after the fault" ;;
+        [ "$delay" -ge 9 ] && [ "$delay" -le 14 ] || fail "stopped $delay ticks after the fault (expected 11 +- 2)"
+        check "the firmware decoded left abduction qd = $qd rad/s (below its 67.5 rad/s limit) flagged saturated and implausible (fault_flags $flags); stopped $delay ticks after the fault" ;;
       imu-nan)
         rejected=$(sed -n 's/^imu_packets: [0-9]* (rejected \([0-9]*\))/\1/p' "$work/fw.out" | tail -n 1)
         [ "${rejected:-0}" -ge 5 ] || fail "IMU packets rejected: ${rejected:-none}"

@@ -125,9 +125,11 @@ TEST(SafetySupervisor, ToleratesBriefSensorAndControllerFaults) {
   EXPECT_EQ(s2.status().reason, FaultReason::kControllerFault);
 }
 
-// New sensor bits (frozen IMU, non-finite joints) count as sensor faults like the old ones.
+// New sensor bits (frozen IMU, non-finite joints, a saturated velocity the position does not follow) count as
+// sensor faults like the old ones; a saturated velocity alone does not.
 TEST(SafetySupervisor, FrozenImuAndInvalidJointsAreSensorFaults) {
-  for (std::uint32_t bit : {static_cast<std::uint32_t>(io::kFaultImuFrozen), static_cast<std::uint32_t>(io::kFaultJointInvalid)}) {
+  for (std::uint32_t bit : {static_cast<std::uint32_t>(io::kFaultImuFrozen), static_cast<std::uint32_t>(io::kFaultJointInvalid),
+                            static_cast<std::uint32_t>(io::kFaultJointVelocityImplausible)}) {
     Supervisor s;
     Fixture f;
     f.sensors.fault_flags = bit;
@@ -135,10 +137,11 @@ TEST(SafetySupervisor, FrozenImuAndInvalidJointsAreSensorFaults) {
     EXPECT_EQ(s.status().reason, FaultReason::kSensorFault) << bit;
     EXPECT_EQ(s.status().sensor_flags & bit, bit);
   }
-  // Mocap loss alone never stops the robot: the controller walks on its own estimate.
+  // Mocap loss alone never stops the robot: the controller walks on its own estimate; nor does a velocity at the
+  // reply's full scale (the joint is at least that fast: what follows is judged by the sensor monitor).
   Supervisor s;
   Fixture f;
-  f.sensors.fault_flags = io::kFaultMocapStale | io::kFaultMocapInvalid;
+  f.sensors.fault_flags = io::kFaultMocapStale | io::kFaultMocapInvalid | io::kFaultJointVelocitySaturated;
   for (int i = 0; i < 100; ++i) f.tick(s, 0.002 * i);
   EXPECT_EQ(s.status().state, SafetyState::kRunning);
 }

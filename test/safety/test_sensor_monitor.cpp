@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
 
@@ -113,6 +114,65 @@ TEST(SensorMonitor, NonFiniteJointsAndMocapAreFlaggedAndNeverPassed) {
   lost.mocap.valid = false;
   m.check(lost);
   EXPECT_EQ(lost.fault_flags, static_cast<std::uint32_t>(io::kFaultMocapStale));
+}
+
+// Joint 2 reads its motor's full-scale velocity (+16.5 rad/s, flagged saturated by the driver) from tick 1 on, at
+// 500 Hz, while its position moves at `speed`; returns the first tick flagged implausible (-1: none in 40 ticks).
+int firstImplausibleTick(double speed, int saturated_ticks = 40) {
+  std::mt19937_64 rng(3);
+  SensorMonitor<kJoints> m;
+  for (int k = 0; k < 41; ++k) {
+    Frame f = healthy(k, rng);
+    const bool saturated = k >= 1 && k <= saturated_ticks;
+    f.joint_position[2] = 0.2 + speed * 0.002 * std::max(0, k - 1);
+    if (saturated) {
+      f.joint_velocity[2] = 16.5;
+      f.joint_fault[2] |= io::kFaultJointVelocitySaturated;
+      f.fault_flags |= io::kFaultJointVelocitySaturated;
+    }
+    m.check(f);
+    for (int j = 0; j < kJoints; ++j) {
+      if (j == 2) continue;
+      EXPECT_EQ(f.joint_fault[j] & io::kFaultJointVelocityImplausible, 0u) << "joint " << j;
+    }
+    if ((f.joint_fault[2] & io::kFaultJointVelocityImplausible) != 0) {
+      EXPECT_NE(f.fault_flags & io::kFaultJointVelocityImplausible, 0u);
+      return k;
+    }
+  }
+  return -1;
+}
+
+TEST(SensorMonitor, ASaturatedVelocityThePositionFollowsIsNoFault) {
+  EXPECT_EQ(firstImplausibleTick(16.5), -1);  // exactly at full scale
+  EXPECT_EQ(firstImplausibleTick(30.0), -1);  // faster than the reply can say: "at least" holds
+  EXPECT_EQ(firstImplausibleTick(8.5), -1);   // just over half: the filter-lag allowance
+}
+
+TEST(SensorMonitor, ASaturatedVelocityWithoutTheTravelIsFlaggedAfterTheWindow) {
+  // Standing still: judged at 10 ms (tick 1 starts the run; 5 ticks of 2 ms later the window is full).
+  EXPECT_EQ(firstImplausibleTick(0.0), 6);
+  EXPECT_EQ(firstImplausibleTick(7.5), 6);    // under half the implied travel
+  EXPECT_EQ(firstImplausibleTick(-16.5), 6);  // moving the other way
+  // A saturated run shorter than the window is never judged.
+  EXPECT_EQ(firstImplausibleTick(0.0, 4), -1);
+}
+
+TEST(SensorMonitor, ASaturatedRunStartsAfreshAfterAnUnsaturatedReading) {
+  std::mt19937_64 rng(5);
+  SensorMonitor<kJoints> m;
+  // Saturated for 4 ticks, one unsaturated reading, then saturated again with the joint still: the second run is
+  // judged on its own 10 ms, not on the first run's.
+  for (int k = 0; k < 12; ++k) {
+    Frame f = healthy(k, rng);
+    if (k != 4) {
+      f.joint_velocity[0] = -50.0;
+      f.joint_fault[0] |= io::kFaultJointVelocitySaturated;
+    }
+    m.check(f);
+    const bool flagged = (f.joint_fault[0] & io::kFaultJointVelocityImplausible) != 0;
+    EXPECT_EQ(flagged, k >= 10) << "tick " << k;
+  }
 }
 
 TEST(SensorMonitor, CheckAllocatesNothing) {

@@ -72,8 +72,7 @@ bench: deps
 	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target $$(cat $(BENCH_BUILD)/benchmarks.txt)
 	@scripts/run-benchmarks.sh $(BENCH_BUILD)
 
-# The whole suite under ASan + UBSan (520 of 520 passed at 8eab49b); its build alone takes about 6,900 s of CPU,
-# so it is not in CI (README, "Bad input, faults, fuzzing, sanitizers").
+# The whole suite under ASan + UBSan (in CI, after make test; README, "Bad input, faults, fuzzing, sanitizers").
 debug-test: deps
 	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)

@@ -53,7 +53,6 @@ class SensorMonitor {
     identical_imu_ticks_ = 0;
     have_previous_imu_ = false;
     saturated_.fill(SaturatedRun{});
-    have_previous_time_ = false;
   }
 
   // Sets fault bits in `frame` and replaces untrusted IMU and joint values by the last good ones; invalid mocap
@@ -120,9 +119,8 @@ class SensorMonitor {
   // Per joint, over a run of saturated readings: the travel the readings imply (their integral over the frames'
   // time steps) against the position's change since the run began.
   void checkSaturatedVelocities(Sensors& frame) {
-    const double dt = have_previous_time_ ? 1e-9 * static_cast<double>(frame.timestamp_ns - previous_time_ns_) : 0.0;
-    previous_time_ns_ = frame.timestamp_ns;
-    have_previous_time_ = true;
+    // In whole nanoseconds, so that the tick a run is first judged on does not depend on rounding.
+    const auto window_ns = static_cast<std::int64_t>(std::llround(limits_.saturated_window * 1e9));
     for (int j = 0; j < kJoints; ++j) {
       SaturatedRun& run = saturated_[static_cast<std::size_t>(j)];
       if ((frame.joint_fault[j] & io::kFaultJointVelocitySaturated) == 0) {
@@ -130,12 +128,12 @@ class SensorMonitor {
         continue;
       }
       if (!run.active) {
-        run = SaturatedRun{true, frame.timestamp_ns, frame.joint_position[j], 0.0};
+        run = SaturatedRun{true, frame.timestamp_ns, frame.timestamp_ns, frame.joint_position[j], 0.0};
         continue;
       }
-      if (dt > 0.0) run.implied_travel += frame.joint_velocity[j] * dt;
-      // In whole nanoseconds, so that the tick a run is first judged on does not depend on rounding.
-      const auto window_ns = static_cast<std::int64_t>(std::llround(limits_.saturated_window * 1e9));
+      const std::int64_t dt_ns = frame.timestamp_ns - run.last_ns;
+      run.last_ns = frame.timestamp_ns;
+      if (dt_ns > 0) run.implied_travel += frame.joint_velocity[j] * (1e-9 * static_cast<double>(dt_ns));
       if (frame.timestamp_ns - run.start_ns < window_ns) continue;
       const double travel = frame.joint_position[j] - run.start_position;
       const double along = run.implied_travel >= 0.0 ? travel : -travel;
@@ -186,12 +184,11 @@ class SensorMonitor {
   struct SaturatedRun {
     bool active = false;
     std::int64_t start_ns = 0;
+    std::int64_t last_ns = 0;  // the run's latest frame: the readings are integrated over the frames' own steps
     double start_position = 0.0;
     double implied_travel = 0.0;  // rad, the integral of the saturated readings
   };
   std::array<SaturatedRun, static_cast<std::size_t>(kJoints)> saturated_{};
-  std::int64_t previous_time_ns_ = 0;
-  bool have_previous_time_ = false;
 };
 
 }  // namespace rmpwbc::safety

@@ -142,60 +142,7 @@ class FixedBaseCollisionController {
   }
 
   // d: Wbc::computeModel for the current state (kinematics, M, b, g, feet).
-  void update(const Data& d, const Command& cmd, Output& out) {
-    Status& st = out.status;
-    st = Status{};
-    if (!validCommand(cmd)) {
-      safeOutput(out);
-      st.result = Result::kInvalidCommand;
-      return;
-    }
-    wbc_cmd_ = wbc_.defaultCommand();
-    wbc_cmd_.in_contact.fill(false);
-    wbc_cmd_.body_orientation = cmd.body_orientation;
-    wbc_cmd_.body_position = cmd.body_position;
-    wbc_cmd_.swing_foot = cmd.foot;
-    const bool rmp = config_.method == CollisionMethod::kRmp;
-    wbc_cmd_.num_collision_pairs = rmp ? cmd.num_pairs : 0;
-    if (rmp) wbc_cmd_.collision_pairs = cmd.pairs;
-    wbc_.update(d, wbc_cmd_, wbc_out_);
-    st.wbc = wbc_out_.status.result;
-    if (st.wbc != Wbc::Result::kOk) {
-      safeOutput(out);
-      st.result = Result::kWbcFailed;
-      return;
-    }
-    qdd_nom_ = wbc_out_.qdd_cmd.template tail<kNumJoints>();
-    const auto Ajj = d.mass_matrix.template bottomRightCorner<kNumJoints, kNumJoints>();
-    nonlinear_ = (d.bias + d.gravity).template tail<kNumJoints>();
-    tau_extra_.setZero();
-    out.qdd = qdd_nom_;
-    st.result = Result::kOk;
-
-    switch (config_.method) {
-      case CollisionMethod::kNone: evaluatePairs(d, cmd, st); break;
-      case CollisionMethod::kRmp:
-        st.active_pairs = wbc_out_.status.active_collision_pairs;
-        st.min_distance = wbc_out_.status.min_collision_distance;
-        break;
-      case CollisionMethod::kApf: apf(d, cmd, Ajj, st); break;
-      case CollisionMethod::kCbf: cbf(d, cmd, Ajj, st, out); break;
-    }
-
-    out.tau.noalias() = Ajj * out.qdd;
-    out.tau += nonlinear_ + tau_extra_;
-    for (int j = 0; j < kNumJoints; ++j) {
-      const double lim = effort_limit_[j];
-      if (std::abs(out.tau[j]) > lim) {
-        ++st.saturated_joints;
-        out.tau[j] = std::clamp(out.tau[j], -lim, lim);
-      }
-    }
-    if (!out.tau.allFinite() || !out.qdd.allFinite()) {
-      safeOutput(out);
-      st.result = Result::kNonFinite;
-    }
-  }
+  void update(const Data& d, const Command& cmd, Output& out);
 
   // Ticks since reset() whose CBF-QP was infeasible / failed otherwise (fell back to qdd_nom).
   [[nodiscard]] std::int64_t infeasibleTicks() const { return infeasible_ticks_; }
@@ -323,5 +270,63 @@ class FixedBaseCollisionController {
   std::int64_t infeasible_ticks_ = 0;
   std::int64_t failed_ticks_ = 0;
 };
+
+// Outside the class so that an explicit instantiation declaration keeps other units from compiling it again
+// (sim_host/app/mc_collision_controller.hpp).
+template <class Robot, int kMaxPairs>
+void FixedBaseCollisionController<Robot, kMaxPairs>::update(const Data& d, const Command& cmd, Output& out) {
+  Status& st = out.status;
+  st = Status{};
+  if (!validCommand(cmd)) {
+    safeOutput(out);
+    st.result = Result::kInvalidCommand;
+    return;
+  }
+  wbc_cmd_ = wbc_.defaultCommand();
+  wbc_cmd_.in_contact.fill(false);
+  wbc_cmd_.body_orientation = cmd.body_orientation;
+  wbc_cmd_.body_position = cmd.body_position;
+  wbc_cmd_.swing_foot = cmd.foot;
+  const bool rmp = config_.method == CollisionMethod::kRmp;
+  wbc_cmd_.num_collision_pairs = rmp ? cmd.num_pairs : 0;
+  if (rmp) wbc_cmd_.collision_pairs = cmd.pairs;
+  wbc_.update(d, wbc_cmd_, wbc_out_);
+  st.wbc = wbc_out_.status.result;
+  if (st.wbc != Wbc::Result::kOk) {
+    safeOutput(out);
+    st.result = Result::kWbcFailed;
+    return;
+  }
+  qdd_nom_ = wbc_out_.qdd_cmd.template tail<kNumJoints>();
+  const auto Ajj = d.mass_matrix.template bottomRightCorner<kNumJoints, kNumJoints>();
+  nonlinear_ = (d.bias + d.gravity).template tail<kNumJoints>();
+  tau_extra_.setZero();
+  out.qdd = qdd_nom_;
+  st.result = Result::kOk;
+
+  switch (config_.method) {
+    case CollisionMethod::kNone: evaluatePairs(d, cmd, st); break;
+    case CollisionMethod::kRmp:
+      st.active_pairs = wbc_out_.status.active_collision_pairs;
+      st.min_distance = wbc_out_.status.min_collision_distance;
+      break;
+    case CollisionMethod::kApf: apf(d, cmd, Ajj, st); break;
+    case CollisionMethod::kCbf: cbf(d, cmd, Ajj, st, out); break;
+  }
+
+  out.tau.noalias() = Ajj * out.qdd;
+  out.tau += nonlinear_ + tau_extra_;
+  for (int j = 0; j < kNumJoints; ++j) {
+    const double lim = effort_limit_[j];
+    if (std::abs(out.tau[j]) > lim) {
+      ++st.saturated_joints;
+      out.tau[j] = std::clamp(out.tau[j], -lim, lim);
+    }
+  }
+  if (!out.tau.allFinite() || !out.qdd.allFinite()) {
+    safeOutput(out);
+    st.result = Result::kNonFinite;
+  }
+}
 
 }  // namespace rmpwbc::collision

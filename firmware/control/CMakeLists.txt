@@ -9,10 +9,13 @@ add_library(rmpwbc::locomotion ALIAS rmpwbc_locomotion)
 target_link_libraries(rmpwbc_locomotion INTERFACE rmpwbc_options rmpwbc::io rmpwbc::estimation rmpwbc::safety
                       rmpwbc::gait rmpwbc::planning rmpwbc::mpc rmpwbc::wbc)
 
-# Pat's controller, instantiated once (pat_locomotion_controller.hpp says why).
+# Pat's whole-body controller and locomotion controller, each instantiated once (their headers say why).
+add_library(rmpwbc_pat_whole_body_controller STATIC pat_whole_body_controller.cpp)
+add_library(rmpwbc::pat_whole_body_controller ALIAS rmpwbc_pat_whole_body_controller)
+target_link_libraries(rmpwbc_pat_whole_body_controller PUBLIC rmpwbc::wbc rmpwbc::model_pat)
 add_library(rmpwbc_pat_locomotion STATIC pat_locomotion_controller.cpp)
 add_library(rmpwbc::pat_locomotion ALIAS rmpwbc_pat_locomotion)
-target_link_libraries(rmpwbc_pat_locomotion PUBLIC rmpwbc::locomotion rmpwbc::model_pat)
+target_link_libraries(rmpwbc_pat_locomotion PUBLIC rmpwbc::locomotion rmpwbc::model_pat rmpwbc::pat_whole_body_controller)
 
 # Start-up: LocomotionConfig from a configuration file.
 add_library(rmpwbc_locomotion_config STATIC locomotion_config_file.cpp)

@@ -4,12 +4,17 @@
 // the project's compile time: about 590 s per translation unit under AddressSanitizer, in a dozen units.
 #pragma once
 
+#include <type_traits>
+
 #include "firmware/control/biped_locomotion_controller.hpp"
+#include "firmware/control/pat_whole_body_controller.hpp"
 #include "rmpwbc/robots/pat_model.hpp"
 
 namespace rmpwbc::control {
 
 extern template class BipedLocomotionController<robots::Pat>;
 using PatLocomotionController = BipedLocomotionController<robots::Pat>;
+// Its whole-body controller is the one compiled in pat_whole_body_controller.cpp.
+static_assert(std::is_same_v<PatLocomotionController::Wbc, PatWholeBodyController>);
 
 }  // namespace rmpwbc::control

@@ -16,6 +16,8 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross
+#include <Eigen/LU>        // inverse
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -549,6 +551,11 @@ MpcStatus ConvexMpc<kHorizon>::update(const SrbState& state, const MpcCommand& c
   out.status = MpcStatus::kOk;
   return out.status;
 }
+
+// The horizon capacity of the locomotion controller (BipedLocomotionController's kMpcHorizon), its MPC thread and
+// the tests, compiled once in convex_mpc.cpp: update() and the QP behind it are most of a unit's compile time.
+inline constexpr int kDefaultHorizon = 20;
+extern template class ConvexMpc<kDefaultHorizon>;
 
 }  // namespace rmpwbc::mpc
 

@@ -78,4 +78,24 @@ int symmetricPseudoInverse(const MatrixType& S, MatrixType& S_pinv, const Pseudo
   return rank;
 }
 
+// Compiled once, in symmetric_pseudo_inverse.cpp, for the matrix types the controllers use: Eigen's
+// eigen-solver costs seconds of compile per type in every unit that instantiates it (the controller, its tests and
+// the RMP tests all do). Any other type is instantiated where it is used.
+template <int kRows, int kMaxRows = kRows>
+using SymmetricMatrix = Eigen::Matrix<double, kRows, kRows, Eigen::ColMajor, kMaxRows, kMaxRows>;
+// The attractor's 3-D foot task; Pat's and Mini Cheetah's joint spaces (nv 12 and 18); the null-space levels (up
+// to 6 rows: Pat's tasks and two point contacts; 12: four point contacts).
+extern template int symmetricPseudoInverse(const SymmetricMatrix<3>&, SymmetricMatrix<3>&,
+                                           const PseudoInverseSettings&);
+extern template int symmetricPseudoInverse(const SymmetricMatrix<6>&, SymmetricMatrix<6>&,
+                                           const PseudoInverseSettings&);
+extern template int symmetricPseudoInverse(const SymmetricMatrix<12>&, SymmetricMatrix<12>&,
+                                           const PseudoInverseSettings&);
+extern template int symmetricPseudoInverse(const SymmetricMatrix<18>&, SymmetricMatrix<18>&,
+                                           const PseudoInverseSettings&);
+extern template int symmetricPseudoInverse(const SymmetricMatrix<Eigen::Dynamic, 6>&,
+                                           SymmetricMatrix<Eigen::Dynamic, 6>&, const PseudoInverseSettings&);
+extern template int symmetricPseudoInverse(const SymmetricMatrix<Eigen::Dynamic, 12>&,
+                                           SymmetricMatrix<Eigen::Dynamic, 12>&, const PseudoInverseSettings&);
+
 }  // namespace rmpwbc::rmp

@@ -143,114 +143,7 @@ class WholeBodyController {
     Robot::computeFootKinematics(d);
   }
 
-  void update(const Data& d, const Command& cmd, Output& out) {
-    Status& st = out.status;
-    st = Status{};
-    if (!validCommand(cmd)) {
-      safeOutput(d, out);
-      st.result = Result::kInvalidCommand;
-      return;
-    }
-    const MassMatrix& A = d.mass_matrix;
-    nonlinear_ = d.bias + d.gravity;
-    A_llt_.compute(A);
-    if (A_llt_.info() != Eigen::Success) {
-      safeOutput(d, out);
-      st.result = Result::kSingularMassMatrix;
-      return;
-    }
-    A_inv_.setIdentity();
-    A_llt_.solveInPlace(A_inv_);
-
-    // 1. Contacts, then the hierarchy.
-    stackContacts(d, cmd, st);
-    projection_.reset(A_inv_);
-    qdd_k_.setZero();
-    if (st.num_contacts > 0) {
-      st.contact_rank = projection_.addLevel(Jc_);
-      projection_.apply(Jc_, -jc_dot_qdot_, qdd_k_);
-    }
-    const int levels = hierarchySize();
-    for (int i = 0; i < levels; ++i) {
-      TaskState<kNv>& t = task_states_[static_cast<std::size_t>(i)];
-      task(i).evaluate(d, t);
-      st.task_rows[static_cast<std::size_t>(i)] = t.rows();
-      st.task_rank[static_cast<std::size_t>(i)] = projection_.addLevel(t.J);
-      projection_.apply(t.J, t.xdd_cmd - t.jdot_qdot, qdd_k_);
-    }
-
-    // 2. RMP tree for the swing feet and the capsule pairs.
-    root_.setZero();
-    for (int f = 0; f < kNumFeet; ++f) {
-      const auto uf = static_cast<std::size_t>(f);
-      if (cmd.in_contact[uf]) continue;
-      rmp::AttractorRmpParams<3> params;
-      params.kp = config_.swing_foot.kp;
-      params.kd = config_.swing_foot.kd;
-      params.metric_scale = config_.swing_attractor_metric_scale;
-      params.lambda_inverse = config_.rmp_pinv;
-      rmp::AttractorReference<3> ref{cmd.swing_foot[uf].position, cmd.swing_foot[uf].velocity,
-                                     cmd.swing_foot[uf].acceleration};
-      const Eigen::Vector3d xd = d.foot_jacobian[uf] * d.v;
-      rmp::NaturalRmp<3> leaf;
-      Eigen::Vector3d a;
-      rmp::evaluateAttractorRmp<3, kNv>(d.foot_position[uf], xd, ref, params, d.foot_jacobian[uf], A_inv_, leaf, a);
-      rmp::pullbackAdd(leaf, d.foot_jacobian[uf], d.foot_jdot_qdot[uf], root_);
-    }
-    collisionLeaves(d, cmd, st);
-    collision_set_.evaluateAndPullback(config_.collision, root_);
-    for (int i = 0; i < collision_set_.activeCount(); ++i)
-      if (collision_set_.entry(i).rmp.metric > 0.0) ++st.active_collision_pairs;
-
-    // 3. Projected root pullback. Skipped (exactly, not approximately) when the hierarchy leaves no freedom
-    // (its realised ranks add up to nv, so N_k = 0: double support with both body tasks on Pat) or when no RMP
-    // has a metric: both make the 12 x 12 eigen-decomposition pointless.
-    int realised = st.contact_rank;
-    for (int i = 0; i < levels; ++i) realised += st.task_rank[static_cast<std::size_t>(i)];
-    if (realised >= kNv || root_.M.isZero(0.0)) {
-      out.qdd_cmd = qdd_k_;
-      st.rmp_rank = 0;
-    } else {
-      st.rmp_rank =
-          projectedRmpPullback<kNv>(qdd_k_, projection_.nullSpace(), root_, config_.rmp_pinv, out.qdd_cmd).rank;
-    }
-
-    // 4. WBIC and inverse dynamics.
-    typename WbicType::Input in;
-    in.A = &A;
-    in.nonlinear = &nonlinear_;
-    in.qdd_cmd = &out.qdd_cmd;
-    in.Jc = &Jc_;
-    in.fr_mpc = &fr_mpc_;
-    in.weights = config_.wbic;
-    for (int i = 0; i < st.num_contacts; ++i) {
-      const auto f = static_cast<std::size_t>(contact_feet_[static_cast<std::size_t>(i)]);
-      in.limits[static_cast<std::size_t>(i)] = {config_.friction_coefficient, cmd.normal_force_min[f],
-                                                cmd.normal_force_max[f]};
-    }
-    wbic_.solve(in, wbic_out_);
-    st.wbic = wbic_out_.status;
-    st.qp = wbic_out_.qp_status;
-    st.qp_iterations = wbic_out_.qp_iterations;
-    st.floating_base_residual = wbic_out_.floating_base_residual;
-    out.qdd = wbic_out_.qdd;
-    out.tau = wbic_out_.tau;
-    for (auto& f : out.reaction_force) f.setZero();
-    for (int i = 0; i < st.num_contacts; ++i) {
-      out.reaction_force[static_cast<std::size_t>(contact_feet_[static_cast<std::size_t>(i)])] =
-          wbic_out_.fr.template segment<3>(3 * i);
-    }
-
-    // 5. Kinematics level: same priorities with the ordinary pseudo-inverse, on delta q and qdot.
-    kinematicLevel(d, cmd, st, out);
-
-    st.result = Result::kOk;
-    if (st.wbic == WbicStatus::kQpFailed) st.result = Result::kQpFailed;
-    if (!out.qdd.allFinite() || !out.tau.allFinite() || !out.q_des.allFinite() || !out.qd_des.allFinite()) {
-      safeOutput(d, out);
-      st.result = Result::kNonFinite;
-    }
-  }
+  void update(const Data& d, const Command& cmd, Output& out);
 
   // Introspection for tests, logging and benchmarks.
   [[nodiscard]] const TangentVector& hierarchyAcceleration() const { return qdd_k_; }
@@ -309,26 +202,7 @@ class WholeBodyController {
     out.qd_des.setZero();
   }
 
-  void stackContacts(const Data& d, const Command& cmd, Status& st) {
-    int nc = 0;
-    for (int f = 0; f < kNumFeet; ++f)
-      if (cmd.in_contact[static_cast<std::size_t>(f)]) contact_feet_[static_cast<std::size_t>(nc++)] = f;
-    st.num_contacts = nc;
-    Jc_.resize(3 * nc, kNv);
-    jc_dot_qdot_.resize(3 * nc);
-    fr_mpc_.resize(3 * nc);
-    for (int i = 0; i < nc; ++i) {
-      const auto f = static_cast<std::size_t>(contact_feet_[static_cast<std::size_t>(i)]);
-      Jc_.template middleRows<3>(3 * i) = d.foot_jacobian[f];
-      jc_dot_qdot_.template segment<3>(3 * i) = d.foot_jdot_qdot[f];
-      fr_mpc_.template segment<3>(3 * i) = cmd.reaction_force_mpc[f];
-    }
-    // The orientation and position tasks read their references from the command.
-    orientation_task_.reference = cmd.body_orientation;
-    orientation_task_.gains = config_.body_orientation;
-    position_task_.reference = cmd.body_position;
-    position_task_.gains = config_.body_position;
-  }
+  void stackContacts(const Data& d, const Command& cmd, Status& st);
 
   static geometry::Capsule worldCapsule(const Data& d, int index) {
     const auto& c = Robot::kDescription.capsules[static_cast<std::size_t>(index)];
@@ -337,68 +211,9 @@ class WholeBodyController {
     return {d.body_position[b] + d.body_rotation[b] * p0, d.body_position[b] + d.body_rotation[b] * p1, c.radius};
   }
 
-  void collisionLeaves(const Data& d, const Command& cmd, Status& st) {
-    collision_set_.clear();
-    st.min_collision_distance = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < cmd.num_collision_pairs; ++i) {
-      const CapsulePair& pair = cmd.collision_pairs[static_cast<std::size_t>(i)];
-      const geometry::Capsule ca = worldCapsule(d, pair.capsule_a);
-      const geometry::Capsule cb = worldCapsule(d, pair.capsule_b);
-      const geometry::CapsuleDistance cd = geometry::capsuleDistance(ca, cb);
-      st.min_collision_distance = std::min(st.min_collision_distance, cd.distance);
-      auto* entry = collision_set_.add();
-      if (cd.distance > config_.collision.r) {
-        // Beyond r the metric is zero: record the distance for logging, skip the Jacobians.
-        entry->task.x = cd.distance;
-        entry->task.xd = 0.0;
-        entry->task.J.setZero();
-        entry->task.jdot_qdot = 0.0;
-        continue;
-      }
-      const int body_a = Robot::kDescription.capsules[static_cast<std::size_t>(pair.capsule_a)].body;
-      const int body_b = Robot::kDescription.capsules[static_cast<std::size_t>(pair.capsule_b)].body;
-      typename Robot::PointJacobian Ja, Jb;
-      Eigen::Vector3d aa, ab;
-      Robot::pointJacobian(d, body_a, cd.axis_a, Ja);
-      Robot::pointJacobian(d, body_b, cd.axis_b, Jb);
-      Robot::pointJdotQdot(d, body_a, cd.axis_a, aa);
-      Robot::pointJdotQdot(d, body_b, cd.axis_b, ab);
-      rmp::evaluateDistanceTaskMap<kNv>(cd, Ja, Jb, aa, ab, d.v, config_.collision.include_normal_rate, entry->task);
-    }
-  }
+  void collisionLeaves(const Data& d, const Command& cmd, Status& st);
 
-  void kinematicLevel(const Data& d, const Command& cmd, Status& st, Output& out) {
-    kinematic_projection_.reset(MassMatrix::Identity());
-    delta_q_.setZero();
-    qdot_cmd_.setZero();
-    if (st.num_contacts > 0) kinematic_projection_.addLevel(Jc_);  // contacts stay put: targets 0
-    const int levels = hierarchySize();
-    for (int i = 0; i < levels; ++i) {
-      const TaskState<kNv>& t = task_states_[static_cast<std::size_t>(i)];
-      kinematic_projection_.addLevel(t.J);
-      kinematic_projection_.apply(t.J, t.position_error, delta_q_);
-      kinematic_projection_.apply(t.J, t.velocity_des, qdot_cmd_);
-    }
-    if (config_.kinematic_swing_foot_task) {
-      for (int f = 0; f < kNumFeet; ++f) {
-        const auto uf = static_cast<std::size_t>(f);
-        if (cmd.in_contact[uf]) continue;
-        const Eigen::Matrix<double, 3, kNv>& J = d.foot_jacobian[uf];
-        kinematic_projection_.addLevel(J);
-        const Eigen::Vector3d e = cmd.swing_foot[uf].position - d.foot_position[uf];
-        kinematic_projection_.apply(J, e, delta_q_);
-        kinematic_projection_.apply(J, cmd.swing_foot[uf].velocity, qdot_cmd_);
-      }
-    }
-    const double lim = config_.max_joint_position_step;
-    JointVector step = delta_q_.template tail<kNumJoints>();
-    if (step.cwiseAbs().maxCoeff() > lim) {
-      st.joint_step_clipped = true;
-      step = step.cwiseMax(-lim).cwiseMin(lim);
-    }
-    out.q_des = d.q.template tail<kNumJoints>() + step;
-    out.qd_des = qdot_cmd_.template tail<kNumJoints>();
-  }
+  void kinematicLevel(const Data& d, const Command& cmd, Status& st, Output& out);
 
   WbcConfig config_{};
   BodyOrientationTask<Robot> orientation_task_{};
@@ -425,5 +240,206 @@ class WholeBodyController {
   TangentVector delta_q_ = TangentVector::Zero();
   TangentVector qdot_cmd_ = TangentVector::Zero();
 };
+
+// The per-tick work, outside the class so that an explicit instantiation declaration (extern template) keeps
+// other translation units from compiling it again (firmware/control/pat_whole_body_controller.hpp).
+
+template <class Robot, int kMaxCollisionPairs>
+void WholeBodyController<Robot, kMaxCollisionPairs>::update(const Data& d, const Command& cmd, Output& out) {
+  Status& st = out.status;
+  st = Status{};
+  if (!validCommand(cmd)) {
+    safeOutput(d, out);
+    st.result = Result::kInvalidCommand;
+    return;
+  }
+  const MassMatrix& A = d.mass_matrix;
+  nonlinear_ = d.bias + d.gravity;
+  A_llt_.compute(A);
+  if (A_llt_.info() != Eigen::Success) {
+    safeOutput(d, out);
+    st.result = Result::kSingularMassMatrix;
+    return;
+  }
+  A_inv_.setIdentity();
+  A_llt_.solveInPlace(A_inv_);
+
+  // 1. Contacts, then the hierarchy.
+  stackContacts(d, cmd, st);
+  projection_.reset(A_inv_);
+  qdd_k_.setZero();
+  if (st.num_contacts > 0) {
+    st.contact_rank = projection_.addLevel(Jc_);
+    projection_.apply(Jc_, -jc_dot_qdot_, qdd_k_);
+  }
+  const int levels = hierarchySize();
+  for (int i = 0; i < levels; ++i) {
+    TaskState<kNv>& t = task_states_[static_cast<std::size_t>(i)];
+    task(i).evaluate(d, t);
+    st.task_rows[static_cast<std::size_t>(i)] = t.rows();
+    st.task_rank[static_cast<std::size_t>(i)] = projection_.addLevel(t.J);
+    projection_.apply(t.J, t.xdd_cmd - t.jdot_qdot, qdd_k_);
+  }
+
+  // 2. RMP tree for the swing feet and the capsule pairs.
+  root_.setZero();
+  for (int f = 0; f < kNumFeet; ++f) {
+    const auto uf = static_cast<std::size_t>(f);
+    if (cmd.in_contact[uf]) continue;
+    rmp::AttractorRmpParams<3> params;
+    params.kp = config_.swing_foot.kp;
+    params.kd = config_.swing_foot.kd;
+    params.metric_scale = config_.swing_attractor_metric_scale;
+    params.lambda_inverse = config_.rmp_pinv;
+    rmp::AttractorReference<3> ref{cmd.swing_foot[uf].position, cmd.swing_foot[uf].velocity,
+                                   cmd.swing_foot[uf].acceleration};
+    const Eigen::Vector3d xd = d.foot_jacobian[uf] * d.v;
+    rmp::NaturalRmp<3> leaf;
+    Eigen::Vector3d a;
+    rmp::evaluateAttractorRmp<3, kNv>(d.foot_position[uf], xd, ref, params, d.foot_jacobian[uf], A_inv_, leaf, a);
+    rmp::pullbackAdd(leaf, d.foot_jacobian[uf], d.foot_jdot_qdot[uf], root_);
+  }
+  collisionLeaves(d, cmd, st);
+  collision_set_.evaluateAndPullback(config_.collision, root_);
+  for (int i = 0; i < collision_set_.activeCount(); ++i)
+    if (collision_set_.entry(i).rmp.metric > 0.0) ++st.active_collision_pairs;
+
+  // 3. Projected root pullback. Skipped (exactly, not approximately) when the hierarchy leaves no freedom
+  // (its realised ranks add up to nv, so N_k = 0: double support with both body tasks on Pat) or when no RMP
+  // has a metric: both make the 12 x 12 eigen-decomposition pointless.
+  int realised = st.contact_rank;
+  for (int i = 0; i < levels; ++i) realised += st.task_rank[static_cast<std::size_t>(i)];
+  if (realised >= kNv || root_.M.isZero(0.0)) {
+    out.qdd_cmd = qdd_k_;
+    st.rmp_rank = 0;
+  } else {
+    st.rmp_rank =
+        projectedRmpPullback<kNv>(qdd_k_, projection_.nullSpace(), root_, config_.rmp_pinv, out.qdd_cmd).rank;
+  }
+
+  // 4. WBIC and inverse dynamics.
+  typename WbicType::Input in;
+  in.A = &A;
+  in.nonlinear = &nonlinear_;
+  in.qdd_cmd = &out.qdd_cmd;
+  in.Jc = &Jc_;
+  in.fr_mpc = &fr_mpc_;
+  in.weights = config_.wbic;
+  for (int i = 0; i < st.num_contacts; ++i) {
+    const auto f = static_cast<std::size_t>(contact_feet_[static_cast<std::size_t>(i)]);
+    in.limits[static_cast<std::size_t>(i)] = {config_.friction_coefficient, cmd.normal_force_min[f],
+                                              cmd.normal_force_max[f]};
+  }
+  wbic_.solve(in, wbic_out_);
+  st.wbic = wbic_out_.status;
+  st.qp = wbic_out_.qp_status;
+  st.qp_iterations = wbic_out_.qp_iterations;
+  st.floating_base_residual = wbic_out_.floating_base_residual;
+  out.qdd = wbic_out_.qdd;
+  out.tau = wbic_out_.tau;
+  for (auto& f : out.reaction_force) f.setZero();
+  for (int i = 0; i < st.num_contacts; ++i) {
+    out.reaction_force[static_cast<std::size_t>(contact_feet_[static_cast<std::size_t>(i)])] =
+        wbic_out_.fr.template segment<3>(3 * i);
+  }
+
+  // 5. Kinematics level: same priorities with the ordinary pseudo-inverse, on delta q and qdot.
+  kinematicLevel(d, cmd, st, out);
+
+  st.result = Result::kOk;
+  if (st.wbic == WbicStatus::kQpFailed) st.result = Result::kQpFailed;
+  if (!out.qdd.allFinite() || !out.tau.allFinite() || !out.q_des.allFinite() || !out.qd_des.allFinite()) {
+    safeOutput(d, out);
+    st.result = Result::kNonFinite;
+  }
+}
+
+template <class Robot, int kMaxCollisionPairs>
+void WholeBodyController<Robot, kMaxCollisionPairs>::stackContacts(const Data& d, const Command& cmd, Status& st) {
+  int nc = 0;
+  for (int f = 0; f < kNumFeet; ++f)
+    if (cmd.in_contact[static_cast<std::size_t>(f)]) contact_feet_[static_cast<std::size_t>(nc++)] = f;
+  st.num_contacts = nc;
+  Jc_.resize(3 * nc, kNv);
+  jc_dot_qdot_.resize(3 * nc);
+  fr_mpc_.resize(3 * nc);
+  for (int i = 0; i < nc; ++i) {
+    const auto f = static_cast<std::size_t>(contact_feet_[static_cast<std::size_t>(i)]);
+    Jc_.template middleRows<3>(3 * i) = d.foot_jacobian[f];
+    jc_dot_qdot_.template segment<3>(3 * i) = d.foot_jdot_qdot[f];
+    fr_mpc_.template segment<3>(3 * i) = cmd.reaction_force_mpc[f];
+  }
+  // The orientation and position tasks read their references from the command.
+  orientation_task_.reference = cmd.body_orientation;
+  orientation_task_.gains = config_.body_orientation;
+  position_task_.reference = cmd.body_position;
+  position_task_.gains = config_.body_position;
+}
+
+template <class Robot, int kMaxCollisionPairs>
+void WholeBodyController<Robot, kMaxCollisionPairs>::collisionLeaves(const Data& d, const Command& cmd, Status& st) {
+  collision_set_.clear();
+  st.min_collision_distance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < cmd.num_collision_pairs; ++i) {
+    const CapsulePair& pair = cmd.collision_pairs[static_cast<std::size_t>(i)];
+    const geometry::Capsule ca = worldCapsule(d, pair.capsule_a);
+    const geometry::Capsule cb = worldCapsule(d, pair.capsule_b);
+    const geometry::CapsuleDistance cd = geometry::capsuleDistance(ca, cb);
+    st.min_collision_distance = std::min(st.min_collision_distance, cd.distance);
+    auto* entry = collision_set_.add();
+    if (cd.distance > config_.collision.r) {
+      // Beyond r the metric is zero: record the distance for logging, skip the Jacobians.
+      entry->task.x = cd.distance;
+      entry->task.xd = 0.0;
+      entry->task.J.setZero();
+      entry->task.jdot_qdot = 0.0;
+      continue;
+    }
+    const int body_a = Robot::kDescription.capsules[static_cast<std::size_t>(pair.capsule_a)].body;
+    const int body_b = Robot::kDescription.capsules[static_cast<std::size_t>(pair.capsule_b)].body;
+    typename Robot::PointJacobian Ja, Jb;
+    Eigen::Vector3d aa, ab;
+    Robot::pointJacobian(d, body_a, cd.axis_a, Ja);
+    Robot::pointJacobian(d, body_b, cd.axis_b, Jb);
+    Robot::pointJdotQdot(d, body_a, cd.axis_a, aa);
+    Robot::pointJdotQdot(d, body_b, cd.axis_b, ab);
+    rmp::evaluateDistanceTaskMap<kNv>(cd, Ja, Jb, aa, ab, d.v, config_.collision.include_normal_rate, entry->task);
+  }
+}
+
+template <class Robot, int kMaxCollisionPairs>
+void WholeBodyController<Robot, kMaxCollisionPairs>::kinematicLevel(const Data& d, const Command& cmd, Status& st,
+                                                                     Output& out) {
+  kinematic_projection_.reset(MassMatrix::Identity());
+  delta_q_.setZero();
+  qdot_cmd_.setZero();
+  if (st.num_contacts > 0) kinematic_projection_.addLevel(Jc_);  // contacts stay put: targets 0
+  const int levels = hierarchySize();
+  for (int i = 0; i < levels; ++i) {
+    const TaskState<kNv>& t = task_states_[static_cast<std::size_t>(i)];
+    kinematic_projection_.addLevel(t.J);
+    kinematic_projection_.apply(t.J, t.position_error, delta_q_);
+    kinematic_projection_.apply(t.J, t.velocity_des, qdot_cmd_);
+  }
+  if (config_.kinematic_swing_foot_task) {
+    for (int f = 0; f < kNumFeet; ++f) {
+      const auto uf = static_cast<std::size_t>(f);
+      if (cmd.in_contact[uf]) continue;
+      const Eigen::Matrix<double, 3, kNv>& J = d.foot_jacobian[uf];
+      kinematic_projection_.addLevel(J);
+      const Eigen::Vector3d e = cmd.swing_foot[uf].position - d.foot_position[uf];
+      kinematic_projection_.apply(J, e, delta_q_);
+      kinematic_projection_.apply(J, cmd.swing_foot[uf].velocity, qdot_cmd_);
+    }
+  }
+  const double lim = config_.max_joint_position_step;
+  JointVector step = delta_q_.template tail<kNumJoints>();
+  if (step.cwiseAbs().maxCoeff() > lim) {
+    st.joint_step_clipped = true;
+    step = step.cwiseMax(-lim).cwiseMin(lim);
+  }
+  out.q_des = d.q.template tail<kNumJoints>() + step;
+  out.qd_des = qdot_cmd_.template tail<kNumJoints>();
+}
 
 }  // namespace rmpwbc::wbc

@@ -26,7 +26,8 @@ target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios rmpwbc::hil CLI11::C
 target_compile_definitions(pat-sim PRIVATE RMPWBC_REPLAY_PAGE="${PROJECT_BINARY_DIR}/replay")
 
 # Mini Cheetah's high-speed self-collision experiment (welded upside down; none / APF / CBF / RMP) and mc-sim.
-add_library(rmpwbc_mc_scenarios STATIC mc_collision_scenario.cpp mc_collision_sweep.cpp mc_collision_outputs.cpp)
+add_library(rmpwbc_mc_scenarios STATIC mc_collision_scenario.cpp mc_collision_sweep.cpp mc_collision_outputs.cpp
+            mc_collision_controller.cpp mc_whole_body_controller.cpp)
 add_library(rmpwbc::mc_scenarios ALIAS rmpwbc_mc_scenarios)
 target_link_libraries(rmpwbc_mc_scenarios PUBLIC rmpwbc::sim_world rmpwbc::sim_detectors rmpwbc::sim_sensors
                       rmpwbc::sim_plot rmpwbc::collision rmpwbc::model_mini_cheetah rmpwbc_progress_line

@@ -29,19 +29,14 @@
 #include <utility>
 #include <vector>
 
-#include "firmware/collision/fixed_base_collision_controller.hpp"
 #include "firmware/wbc/robot_tasks.hpp"
 #include "rmpwbc/robots/mini_cheetah_model.hpp"
+#include "sim_host/app/mc_collision_controller.hpp"
 
 namespace rmpwbc::sim::mc {
 
-using Robot = robots::MiniCheetah;
 inline constexpr int kNumFeet = Robot::kNumFeet;
 inline constexpr int kNumJoints = Robot::kNumJoints;
-// Every pair of leg capsules that can touch: different legs (front/back, left/right, diagonal) and, within a
-// leg, none (thigh and shank are parent and child: they meet at the knee by construction). 8 capsules: 24 pairs.
-inline constexpr int kMaxPairs = 24;
-using Controller = collision::FixedBaseCollisionController<Robot, kMaxPairs>;
 using collision::CollisionMethod;
 
 // The pairs above as (capsule a, capsule b) indices into Robot::kDescription.capsules.

@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "firmware/wbc/whole_body_controller.hpp"
+#include "firmware/control/pat_whole_body_controller.hpp"
 #include "rmpwbc/robots/pat_model.hpp"
 
 namespace rmpwbc::test {

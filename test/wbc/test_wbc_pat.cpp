@@ -12,8 +12,8 @@ namespace {
 
 using namespace rmpwbc;
 using test::Pat;
-constexpr int kPairs = 4;
-using Wbc = wbc::WholeBodyController<Pat, kPairs>;
+constexpr int kPairs = control::kPatCollisionPairs;  // the locomotion controller's
+using Wbc = control::PatWholeBodyController;
 
 struct State {
   Pat::ConfigVector q;

@@ -40,7 +40,7 @@ class PatRobot {
   using Robot = robots::Pat;
   using Controller = control::PatLocomotionController;
   static constexpr int kJoints = Robot::kNumJoints;
-  static constexpr int kMpcHorizon = 20;
+  static constexpr int kMpcHorizon = mpc::kDefaultHorizon;
 
   // Start-up: reads the controller configuration the robot configuration names and builds everything. Throws
   // (config::ConfigError, std::runtime_error) with a message naming the file and the problem.

@@ -64,7 +64,7 @@ struct LocomotionStatus {
   std::int64_t swing_count = 0;
 };
 
-template <class Robot, int kMaxCollisionPairs = 4, int kMpcHorizon = 20>
+template <class Robot, int kMaxCollisionPairs = 4, int kMpcHorizon = mpc::kDefaultHorizon>
 class BipedLocomotionController {
  public:
   static_assert(Robot::kNumFeet == 2, "a biped");

@@ -16,5 +16,7 @@ extern template class BipedLocomotionController<robots::Pat>;
 using PatLocomotionController = BipedLocomotionController<robots::Pat>;
 // Its whole-body controller is the one compiled in pat_whole_body_controller.cpp.
 static_assert(std::is_same_v<PatLocomotionController::Wbc, PatWholeBodyController>);
+// Its MPC is the one compiled in convex_mpc.cpp.
+static_assert(std::is_same_v<PatLocomotionController::Mpc, mpc::ConvexMpc<mpc::kDefaultHorizon>>);
 
 }  // namespace rmpwbc::control

@@ -23,7 +23,7 @@ std::vector<sim::Pat::ConfigVector> run(bool on_worker_thread, std::uint64_t& re
   const control::LocomotionConfig config = control::loadLocomotionConfig(RMPWBC_SOURCE_DIR "/sim_host/config/pat.cfg");
   auto controller = std::make_unique<sim::PatController>();
   EXPECT_EQ(controller->setConfig(config), nullptr);
-  auto worker = std::make_unique<app::MpcWorker<20>>();
+  auto worker = std::make_unique<app::MpcWorker<mpc::kDefaultHorizon>>();
   if (on_worker_thread) {
     controller->setMpcExecution(control::MpcExecution::kExternal);
     worker->configure(config.mpc, config.srb);

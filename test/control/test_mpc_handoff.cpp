@@ -31,7 +31,7 @@ Trace run(bool external, int hold_back) {
   auto controller = std::make_unique<PatController>();
   const control::LocomotionConfig config = shippedConfig();
   EXPECT_EQ(controller->setConfig(config), nullptr);
-  auto mpc = std::make_unique<mpc::ConvexMpc<20>>();
+  auto mpc = std::make_unique<mpc::ConvexMpc<mpc::kDefaultHorizon>>();
   auto output = std::make_unique<mpc::MpcOutput<20>>();
   mpc->setParameters(config.mpc, config.srb);
   if (external) controller->setMpcExecution(control::MpcExecution::kExternal);

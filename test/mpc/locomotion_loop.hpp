@@ -13,7 +13,7 @@
 
 namespace rmpwbc::mpc::test {
 
-inline constexpr int kHorizon = 20;
+inline constexpr int kHorizon = kDefaultHorizon;
 using Mpc = ConvexMpc<kHorizon>;
 
 struct LocomotionLoop {

@@ -30,7 +30,7 @@ TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_sim_world test_sim
               test_process_transports
 TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport
 
-.PHONY: all deps configure build test bench demo debug-test debug-test-ci tsan-test fuzz clean help collision-sweep sweep hil \
+.PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep sweep hil \
         bench-firmware kernel-test package package-test deploy
 
 all: build
@@ -39,7 +39,6 @@ help:
 	@echo "make demo        set up and run the default simulation (Pat steps in place, takes a push, recovers)"
 	@echo "make test        set up, build and run the whole test suite"
 	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
-	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/"
 	@echo "make collision-sweep  Mini Cheetah's high-speed self-collision sweep (paper Fig. 5/6) into out/collision-sweep/"
 	@echo "make sweep       the paper's push-recovery experiment at its size (10,000 trials) into out/sweep-paper/"
 	@echo "make hil         pat-firmware against the simulator (two processes, lockstep; HIL_ARGS= for pat-sim hil)"
@@ -48,8 +47,7 @@ help:
 	@echo "make package     the robot computer's .deb (x86-64-v3) in $(PACKAGE_BUILD)/package/"
 	@echo "make package-test check the package: contents, systemd units, lintian, install in a Debian 12 root"
 	@echo "make deploy ROBOT=user@host  copy, install and restart on the robot (DRY_RUN=1 prints the steps)"
-	@echo "make debug-test  the test suite under AddressSanitizer/UBSan in build-debug/ (-O1)"
-	@echo "make debug-test-ci  CI's part of it: the input-handling and firmware-I/O tests"
+	@echo "make debug-test  the whole test suite under AddressSanitizer + UBSan in build-debug/ (-O1; CI runs it)"
 	@echo "make tsan-test   the threaded tests under ThreadSanitizer in build-tsan/"
 	@echo "make fuzz        each libFuzzer target for FUZZ_SECONDS (default 60) s; corpora in test/fuzz/corpus/"
 	@echo "make clean       remove build folders"
@@ -73,26 +71,8 @@ bench: deps
 	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target $$(cat $(BENCH_BUILD)/benchmarks.txt)
 	@scripts/run-benchmarks.sh $(BENCH_BUILD)
 
-# CI's share of the sanitizer suite: the input-handling and firmware-I/O tests (HAL, CAN and MIT codec, parsers,
-# motor bus and safe off, MCAP and logs, configuration, sensor monitor and supervisor, the fuzz corpora), which
-# compile without the controller (the lifecycle and overrun-guard tests link pat-firmware's library, and with it
-# the controller: 590 s of compile under ASan). The whole suite (debug-test) does not fit in CI's
-# 60 minutes: its build was 57 % done after 24 min of this 2-core machine (README, "Sanitizers").
-ASAN_CI_TARGETS ?= test_candump_log test_hal_can test_mit_protocol test_parsers test_process_transports test_rt \
-                   test_socketcan test_log_messages test_mcap_writer test_emulated_motor test_loop_runner test_motor_bus \
-                   test_motor_emulator test_safe_off_recovery test_config_file \
-                   test_safety_supervisor test_sensor_monitor fuzz_replay_config_file fuzz_replay_mip_imu \
-                   fuzz_replay_mit_motor_bus fuzz_replay_mocap_packet fuzz_replay_model_eval fuzz_replay_urdf_parser
-ASAN_CI_LABELS ?= hal|log|fuzz|motors
-ASAN_CI_EXCLUDE ?= mcap_read_back|replay_page
-ASAN_CI_NAMES ?= ConfigFile|SafetySupervisor|SensorMonitor
-debug-test-ci: deps
-	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
-	@cmake --build build-debug -j $(JOBS) --target $(ASAN_CI_TARGETS)
-	@cd build-debug && ctest --output-on-failure -j $(JOBS) -L "$(ASAN_CI_LABELS)" -E "$(ASAN_CI_EXCLUDE)"
-	@cd build-debug && ctest --output-on-failure -j $(JOBS) -R "$(ASAN_CI_NAMES)"
-
-# The whole suite under ASan + UBSan (README, "Bad input, faults, fuzzing, sanitizers"; not in CI: see above).
+# The whole suite under ASan + UBSan, in CI (README, "Bad input, faults, fuzzing, sanitizers"). The allocation
+# tests skip themselves (ASan's allocator cannot be interposed); the instruction budget is a Release-only test.
 debug-test: deps
 	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)

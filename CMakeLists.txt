@@ -55,7 +55,10 @@ if(RMPWBC_MARCH)
     $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-array-bounds -Wno-stringop-overflow>)
 endif()
 if(RMPWBC_SANITIZE)
-  target_compile_options(rmpwbc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  # -fno-sanitize-recover: an undefined-behaviour report stops the test (by default UBSan prints and goes on, and
+  # the test could still pass).
+  target_compile_options(rmpwbc_options INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                                                  -fno-omit-frame-pointer)
   target_link_options(rmpwbc_options INTERFACE -fsanitize=address,undefined)
 endif()
 if(RMPWBC_SANITIZE_THREAD)

@@ -20,8 +20,12 @@ PACKAGE_MARCH ?= x86-64-v3
 
 # make fuzz: seconds per libFuzzer target (scripts/fuzz.sh); the issue's acceptance run is FUZZ_SECONDS=600.
 FUZZ_SECONDS ?= 60
-# Sanitizer builds at -O1 (a fraction of -O0's run time, still precise reports).
+# Sanitizer builds at -O1 (a fraction of -O0's run time, still precise reports). The ASan + UBSan build uses clang:
+# it compiles this Eigen-heavy code 1.8-2.8 times as fast as GCC 12 with the same flags (the heaviest units:
+# test_qp_random.cpp 111 s -> 60 s, test_model_mass_matrix.cpp 59 s -> 21 s), and it is a second compiler over
+# the whole code. The Release build, the package and ThreadSanitizer stay on GCC.
 SANITIZER_FLAGS := -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1 -fno-omit-frame-pointer"
+SANITIZER_CXX ?= clang++-14
 # ThreadSanitizer runs over the tests that start threads: sweep workers of Pat and Mini Cheetah (of Pat's, one
 # TinyPushSweep test: the others share its fixture's threaded run, which each test process would repeat), parallel
 # ODE worlds, and pat-firmware's threads: the MPC thread with its lock-free rings in the closed loop
@@ -74,7 +78,8 @@ bench: deps
 # The whole suite under ASan + UBSan, in CI (README, "Bad input, faults, fuzzing, sanitizers"). The allocation
 # tests skip themselves (ASan's allocator cannot be interposed); the instruction budget is a Release-only test.
 debug-test: deps
-	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DRMPWBC_SANITIZE=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
+	@scripts/install-deps.sh clang
+	@cmake -S . -B build-debug -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=$(SANITIZER_CXX) -DRMPWBC_SANITIZE=ON -DRMPWBC_BUILD_BENCHMARKS=OFF $(SANITIZER_FLAGS) $(LAUNCHER) $(CMAKE_FLAGS) >/dev/null
 	@cmake --build build-debug -j $(JOBS)
 	@cd build-debug && ctest --output-on-failure -j $(JOBS)
 
@@ -112,6 +117,7 @@ tsan-test: deps
 	  ctest --output-on-failure -j $(JOBS) -R "$(TSAN_PATTERN)"
 
 fuzz: build
+	@scripts/install-deps.sh clang
 	@scripts/fuzz.sh $(FUZZ_SECONDS)
 
 demo: build

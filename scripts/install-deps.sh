@@ -3,6 +3,7 @@
 #   install-deps.sh            the build and the test suite
 #   install-deps.sh kernel     also the kernel test bench's host tools (make kernel-test)
 #   install-deps.sh package    also the packaging tools and their checks (make package, its tests)
+#   install-deps.sh clang      also clang and its sanitizer and libFuzzer runtimes (make debug-test, make fuzz)
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libode-dev libtinyxml2-dev nlohmann-json3-dev
           libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache libcli11-dev)
@@ -15,7 +16,8 @@ for group in "$@"; do
   case "$group" in
     kernel) packages+=(qemu-system-x86 can-utils cpio bc) ;;
     package) packages+=(dpkg-dev lintian systemd debootstrap fakeroot) ;;
-    *) echo "install-deps: unknown group '$group' (kernel, package)" >&2; exit 2 ;;
+    clang) packages+=(clang-14 libclang-rt-14-dev) ;;
+    *) echo "install-deps: unknown group '$group' (kernel, package, clang)" >&2; exit 2 ;;
   esac
 done
 missing=()

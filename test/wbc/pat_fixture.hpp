@@ -27,9 +27,15 @@ inline void perturbState(std::mt19937_64& rng, double angle_scale, double veloci
                          Pat::TangentVector& v) {
   std::normal_distribution<double> n(0.0, 1.0);
   for (int j = 0; j < 6; ++j) q(7 + j) += angle_scale * n(rng);
-  Eigen::Quaterniond quat(Eigen::AngleAxisd(0.5 * angle_scale * n(rng), Eigen::Vector3d::UnitX()) *
-                          Eigen::AngleAxisd(0.5 * angle_scale * n(rng), Eigen::Vector3d::UnitY()) *
-                          Eigen::AngleAxisd(0.5 * angle_scale * n(rng), Eigen::Vector3d::UnitZ()));
+  // One draw per statement: the operands of one expression are evaluated in an order the compiler chooses (GCC 12
+  // right to left, clang 14 left to right), and the state must be the same for a seed whatever compiles it. Drawn
+  // in GCC's former order, so the states (and the tests' cases) are those the suite was written against.
+  const double yaw = 0.5 * angle_scale * n(rng);
+  const double pitch = 0.5 * angle_scale * n(rng);
+  const double roll = 0.5 * angle_scale * n(rng);
+  Eigen::Quaterniond quat(Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
+                          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
   q.segment<4>(3) = quat.coeffs();
   for (int i = 0; i < Pat::kNv; ++i) v(i) = velocity_scale * n(rng);
 }

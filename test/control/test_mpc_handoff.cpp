@@ -32,7 +32,7 @@ Trace run(bool external, int hold_back) {
   const control::LocomotionConfig config = shippedConfig();
   EXPECT_EQ(controller->setConfig(config), nullptr);
   auto mpc = std::make_unique<mpc::ConvexMpc<mpc::kDefaultHorizon>>();
-  auto output = std::make_unique<mpc::MpcOutput<20>>();
+  auto output = std::make_unique<mpc::MpcOutput<mpc::kDefaultHorizon>>();
   mpc->setParameters(config.mpc, config.srb);
   if (external) controller->setMpcExecution(control::MpcExecution::kExternal);
   auto s = sim::makePatSimulation(sim::standingConfiguration({}), 1);

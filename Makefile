@@ -7,7 +7,9 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 # ccache (installed by scripts/install-deps.sh) makes rebuilds and parallel work trees cheap; CCACHE_BASEDIR turns
 # absolute paths into relative ones so that two clones of the tree share cache entries.
-LAUNCHER := $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# Decided in each recipe's shell, after `deps` has installed ccache: decided when make parses this file, the first
+# configure on a fresh machine had no launcher and the next one changed every compile rule (a full rebuild).
+LAUNCHER = $$(command -v ccache >/dev/null && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 export CCACHE_BASEDIR ?= $(abspath $(CURDIR)/..)
 # Benchmarks time the firmware as it is deployed: built for the robot computer's instruction set (x86-64-v3) when
 # this machine can run it (scripts/robot-isa.sh). `make bench BENCH_MARCH=` benchmarks the portable build.

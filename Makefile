@@ -91,7 +91,7 @@ SWEEP_GRID ?= --forces 10:100:10 --directions 0:345.6:14.4 --seeds 5
 SWEEP_OUT ?= out/sweep-paper
 sweep: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target pat-sim
-	@$(BUILD)/sim_host/app/pat-sim sweep $(SWEEP_GRID) --out $(SWEEP_OUT)
+	@$(BUILD)/sim_host/pat-sim sweep $(SWEEP_GRID) --out $(SWEEP_OUT)
 # The kernel test bench: Debian's PREEMPT_RT kernel under QEMU with vcan (scripts/kernel-test/run.sh). Builds only
 # the programs it puts into the guest (those that exist: build/kernel-test-targets.txt).
 kernel-test: configure
@@ -136,7 +136,7 @@ bench-firmware: configure
 
 collision-sweep: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target mc-sim
-	@$(BUILD)/sim_host/app/mc-sim collision-sweep --out out/collision-sweep
+	@$(BUILD)/sim_host/mc-sim collision-sweep --out out/collision-sweep
 
 clean:
 	rm -rf build build-bench build-debug build-package build-tsan build-fuzz

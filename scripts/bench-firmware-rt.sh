@@ -22,7 +22,7 @@ for mode in thread inline; do
       -e "s#^control_cpu = .*#control_cpu = 1#" -e "s#^mpc_cpu = .*#mpc_cpu = 0#" \
       -e "s#^config = .*#config = $src/sim_host/config/pat.cfg#" \
       "$src/firmware/app/config/pat-robot-hil.cfg" > "$work/robot.cfg"
-  "$build/sim_host/app/pat-sim" hil --mode realtime --can "$work/can0" --imu "$work/imu" --operator "$work/operator.sock" \
+  "$build/sim_host/pat-sim" hil --mode realtime --can "$work/can0" --imu "$work/imu" --operator "$work/operator.sock" \
       --hold-time 2 --duration "$seconds" --timeout 30 > "$work/sim-$mode.out" 2>&1 &
   sim=$!
   for _ in $(seq 100); do [ -e "$work/imu" ] && break; sleep 0.05; done

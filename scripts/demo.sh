@@ -10,7 +10,7 @@ set -uo pipefail
 build=${1:-build}
 out=${RMPWBC_DEMO_OUT:-out/demo}
 src=$(cd "$(dirname "$0")/.." && pwd)
-sim="$build/sim_host/app/pat-sim"
+sim="$build/sim_host/pat-sim"
 mkdir -p "$out"
 echo "== 1. stepping in place for 10 s (estimated state, HAL motor bus, emulated MIT-mode motors)"
 "$sim" step --duration 10 --out "$out/step" --log "$out/step/step.mcap"

@@ -6,7 +6,7 @@ set -euo pipefail
 build=$1; shift
 src=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p /tmp/pat-hil out/hil
-"$build/sim_host/app/pat-sim" hil --out out/hil "$@" &
+"$build/sim_host/pat-sim" hil --out out/hil "$@" &
 sim=$!
 for _ in $(seq 100); do [ -e /tmp/pat-hil/imu ] && break; sleep 0.05; done
 "$build/firmware/app/pat-firmware" --config "$src/firmware/app/config/pat-robot-hil.cfg" > out/hil/pat-firmware.out 2>&1 &

@@ -1,6 +1,6 @@
 // pat-firmware's log as MCAP (log.path ending in .mcap), written by the non-real-time thread from the control
 // thread's TickLogRecords (the tick only fills the fixed-size record; all encoding happens here). The channels
-// read like pat-sim's (sim_host/app/pat_run_log.hpp) where the robot has the data:
+// read like pat-sim's (sim_host/scenarios/pat_run_log.hpp) where the robot has the data:
 //   /tf                [foxglove.FrameTransforms] world -> body -> links from the ESTIMATE (estimated base pose,
 //                                                 measured joint angles; the IMU's attitude before STEP)
 //   /joint_states      [rmpwbc.JointStates]       measured q, qd, tau and the sent q_des, qd_des, kp, kd, tau_ff

@@ -272,7 +272,7 @@ class FixedBaseCollisionController {
 };
 
 // Outside the class so that an explicit instantiation declaration keeps other units from compiling it again
-// (sim_host/app/mc_collision_controller.hpp).
+// (sim_host/experiments/self_collision/mc_collision_controller.hpp).
 template <class Robot, int kMaxPairs>
 void FixedBaseCollisionController<Robot, kMaxPairs>::update(const Data& d, const Command& cmd, Output& out) {
   Status& st = out.status;

@@ -90,7 +90,7 @@ class Wbic {
 
   explicit Wbic(const qp::QpSettings& settings = {}) : solver_(settings) {}
   // The QP solver's settings (tolerances, iteration cap); no allocation, so also usable between ticks (fault
-  // injection: sim_host/app/pat_fault_injection.cpp makes every solve fail this way).
+  // injection: sim_host/experiments/faults/pat_fault_injection.cpp makes every solve fail this way).
   void setQpSettings(const qp::QpSettings& settings) { solver_.setSettings(settings); }
   [[nodiscard]] const qp::QpSettings& qpSettings() const { return solver_.settings(); }
 

@@ -16,7 +16,7 @@ work="$build/kernel-test"
 mkdir -p "$work"
 
 binaries=()
-for relative in test/hal/test_socketcan test/hal/test_candump_log sim_host/app/pat-motor-emulator firmware/app/pat-firmware \
+for relative in test/hal/test_socketcan test/hal/test_candump_log sim_host/pat-motor-emulator firmware/app/pat-firmware \
                 firmware/app/pat-ctl; do
   if [ -x "$build/$relative" ]; then
     binaries+=("$build/$relative")

@@ -104,8 +104,8 @@ sed 's/^/  verify: /' "$work/verify.txt"
 # 5. Boot it and start the service.
 # The real firmware needs its IMU device: the bench's emulator provides one (test-only, from the portable build).
 emulator=""
-[ "$mode" = real ] && [ -x "$source_dir/build/sim_host/app/pat-motor-emulator" ] && \
-  emulator="$source_dir/build/sim_host/app/pat-motor-emulator"
+[ "$mode" = real ] && [ -x "$source_dir/build/sim_host/pat-motor-emulator" ] && \
+  emulator="$source_dir/build/sim_host/pat-motor-emulator"
 check "the service starts and stops under systemd (QEMU boot of the Debian root)" \
   "$here/boot-root.sh" "$root" "$work/boot" "$mode" $emulator
 

@@ -6,7 +6,7 @@
 # options (partition, account, time limit, CPUs per task) come from the environment: SBATCH_PARTITION,
 # SBATCH_ACCOUNT, SBATCH_TIMELIMIT, ... (sbatch reads them itself), e.g.
 #   SBATCH_PARTITION=short SBATCH_TIMELIMIT=00:30:00 scripts/slurm/submit-push-sweep.sh \
-#       build/sim_host/app/pat-sim /shared/$USER/sweep 40 --forces 10:100:10 --directions 0:345.6:14.4 --seeds 5
+#       build/sim_host/pat-sim /shared/$USER/sweep 40 --forces 10:100:10 --directions 0:345.6:14.4 --seeds 5
 # With --wait it returns when the merge job has ended, with its exit code (tests, small clusters).
 set -euo pipefail
 wait_flag=()

@@ -23,7 +23,7 @@
 #include "hal/imu/mip_imu_parser.hpp"
 #include "hal/mocap/mocap_packet.hpp"
 #include "hal/unixcan/unix_can_transport.hpp"
-#include "sim_host/app/pat_stepping_setup.hpp"
+#include "sim_host/scenarios/pat_stepping_setup.hpp"
 #include "sim_host/hil/external_motor_actuation.hpp"
 #include "sim_host/hil/imu_packet_faults.hpp"
 #include "sim_host/simulation/run_recorder.hpp"

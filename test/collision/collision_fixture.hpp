@@ -4,7 +4,7 @@
 
 #include <array>
 
-#include "sim_host/app/mc_collision_scenario.hpp"
+#include "sim_host/experiments/self_collision/mc_collision_scenario.hpp"
 
 namespace rmpwbc::test {
 

@@ -5,8 +5,8 @@
 
 #include <stdexcept>
 
-#include "sim_host/app/mc_collision_scenario.hpp"
-#include "sim_host/app/mc_collision_sweep.hpp"
+#include "sim_host/experiments/self_collision/mc_collision_scenario.hpp"
+#include "sim_host/experiments/self_collision/mc_collision_sweep.hpp"
 
 namespace rmpwbc::sim::mc {
 namespace {

@@ -5,13 +5,13 @@ rmpwbc_add_test(test_locomotion_controller SOURCES test_locomotion_controller.cp
 add_executable(locomotion_probe locomotion_probe.cpp)
 target_link_libraries(locomotion_probe PRIVATE rmpwbc::locomotion_config rmpwbc::pat_locomotion rmpwbc::sim)
 # The paper's Fig. 4(b) push in closed loop: baseline falls, no-avoidance collides, proposed crosses safely.
-rmpwbc_add_test(test_push_recovery SOURCES test_push_recovery.cpp LIBS rmpwbc::pat_scenarios LABELS control)
+rmpwbc_add_test(test_push_recovery SOURCES test_push_recovery.cpp LIBS rmpwbc::push_recovery LABELS control)
 # The push-recovery sweep (pat-sim sweep) on a tiny grid: thread-count independence, Table I ratios, bad specs.
-rmpwbc_add_test(test_push_sweep SOURCES test_push_sweep.cpp LIBS rmpwbc::pat_scenarios LABELS control)
+rmpwbc_add_test(test_push_sweep SOURCES test_push_sweep.cpp LIBS rmpwbc::push_recovery LABELS control)
 # Real-time factor of the full stack (make bench).
 rmpwbc_add_benchmark(bench_locomotion SOURCES bench_locomotion.cpp LIBS rmpwbc::pat_scenarios)
 # pat-sim sweep's progress output (terminal and log styles).
-rmpwbc_add_test(test_progress_line SOURCES test_progress_line.cpp LIBS rmpwbc::pat_scenarios LABELS control)
+rmpwbc_add_test(test_progress_line SOURCES test_progress_line.cpp LIBS rmpwbc::progress_line LABELS control)
 # The tick's instruction budget under callgrind (Release builds with valgrind only: sanitizers and Debug code
 # execute different instructions). Budgets and how they were set: firmware/control/README.md ("Instruction budget").
 add_executable(tick_instruction_profile tick_instruction_profile.cpp)
@@ -28,7 +28,7 @@ else()
 endif()
 # The sweep at scale: trials branched from a saved lead-in equal trials run from the start (row for row), a killed
 # sweep resumes to the same result, shards merge into the one-machine result.
-rmpwbc_add_test(test_push_sweep_branching SOURCES test_push_sweep_branching.cpp LIBS rmpwbc::pat_scenarios
+rmpwbc_add_test(test_push_sweep_branching SOURCES test_push_sweep_branching.cpp LIBS rmpwbc::push_recovery
                 LABELS control)
 # The cluster path: a 3-shard Slurm job array plus merge on a single-node Slurm started on localhost by the script
 # (munged, slurmctld, slurmd by hand); the merged sweep.csv must equal the one-machine one. Skipped (exit 77, with
@@ -43,7 +43,7 @@ rmpwbc_add_test(test_pat_sim_command_line SOURCES test_pat_sim_command_line.cpp 
 target_compile_definitions(test_pat_sim_command_line PRIVATE RMPWBC_PAT_SIM="$<TARGET_FILE:pat-sim>")
 add_dependencies(test_pat_sim_command_line pat-sim)
 # Fault injection in the closed loop (issue 18): each fault class of the README's table gets its defined reaction.
-rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwbc::pat_scenarios LABELS control)
+rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwbc::fault_injection LABELS control)
 # Development probe (not a test): the shank collision RMP's terms in a push's crossing step; see crossing_probe.cpp.
 add_executable(crossing_probe crossing_probe.cpp)
-target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::pat_scenarios rmpwbc::sim)
+target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::push_recovery rmpwbc::sim)

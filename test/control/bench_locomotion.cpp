@@ -3,7 +3,7 @@
 // one world on one core. Counter "rtf": simulated seconds per wall second (goal: at least 20).
 #include <benchmark/benchmark.h>
 
-#include "sim_host/app/pat_locomotion_scenarios.hpp"
+#include "sim_host/scenarios/pat_locomotion_scenario.hpp"
 
 namespace {
 

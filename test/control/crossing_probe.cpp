@@ -2,7 +2,7 @@
 // usage: crossing_probe strategy force_N seed [config] [push_start_s] [duration_s] [max_distance_m]
 //   push_start_s: default T2 of the configuration's gait, as pat-sim push derives it
 //   strategy: baseline | proposed | no-avoidance (region and collision RMPs set as pat-sim push sets them)
-// Runs the set-up of pat-sim push (pat_locomotion_scenarios.cpp) and, on every single-support tick whose shank
+// Runs the set-up of pat-sim push (pat_locomotion_scenario.cpp) and, on every single-support tick whose shank
 // distance is below max_distance (default 0.12 m), prints one line "R ..." with (names in the header line "H"):
 //   the distance x and rate xd, the approach speeds of the swing (a) and stance (b) shank witness points along the
 //   normal, the collision RMP's acceleration and metric, the attractor's metric along x in the null space of the
@@ -26,8 +26,8 @@
 #include "firmware/rmp/distance_task_map.hpp"
 #include "firmware/rmp/symmetric_pseudo_inverse.hpp"
 #include "firmware/wbc/projected_rmp_pullback.hpp"
-#include "sim_host/app/pat_push_sweep.hpp"
-#include "sim_host/app/pat_stepping_setup.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep.hpp"
+#include "sim_host/scenarios/pat_stepping_setup.hpp"
 #include "test/support/probe_arguments.hpp"
 
 using rmpwbc::sim::Pat;

@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "firmware/control/locomotion_config_file.hpp"
-#include "sim_host/app/pat_stepping_setup.hpp"
+#include "sim_host/scenarios/pat_stepping_setup.hpp"
 #include "test/support/probe_arguments.hpp"
 
 using rmpwbc::sim::Pat;

@@ -9,7 +9,7 @@
 #include "firmware/control/locomotion_config_file.hpp"
 #include "firmware/gait/gait_scheduler.hpp"
 #include "firmware/io/sensor_frame.hpp"
-#include "sim_host/app/pat_fault_injection.hpp"
+#include "sim_host/experiments/faults/pat_fault_injection.hpp"
 
 namespace rmpwbc::sim {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "firmware/control/locomotion_config_file.hpp"
 #include "firmware/control/mpc_handoff.hpp"
-#include "sim_host/app/pat_stepping_setup.hpp"
+#include "sim_host/scenarios/pat_stepping_setup.hpp"
 
 namespace {
 

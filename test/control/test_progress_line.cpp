@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "sim_host/app/progress_line.hpp"
+#include "sim_host/support/progress_line.hpp"
 
 namespace rmpwbc::sim {
 namespace {

@@ -25,10 +25,10 @@
 #include <string>
 #include <vector>
 
-#include "sim_host/app/pat_locomotion_scenarios.hpp"
-#include "sim_host/app/pat_push_sweep.hpp"
-#include "sim_host/app/pat_push_sweep_branching.hpp"
-#include "sim_host/app/pat_push_sweep_figures.hpp"
+#include "sim_host/scenarios/pat_locomotion_scenario.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep_branching.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep_figures.hpp"
 
 namespace {
 

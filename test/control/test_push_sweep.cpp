@@ -1,4 +1,4 @@
-// The push-recovery sweep (sim_host/app/pat_push_sweep.hpp) on a tiny grid: 2 forces x 1 direction x 1 instant x
+// The push-recovery sweep (sim_host/experiments/push_recovery/push_sweep.hpp) on a tiny grid: 2 forces x 1 direction x 1 instant x
 // 2 strategies. Checks what must hold whatever the controller's tuning: the push instants are the phase middles
 // the gait scheduler itself produces, results do not depend on the number of threads, the summary's success
 // rates and paired ratios equal a recount from the written per-trial table, and bad sweep descriptions are
@@ -20,10 +20,10 @@
 
 #include "firmware/control/locomotion_config_file.hpp"
 #include "firmware/gait/gait_scheduler.hpp"
-#include "sim_host/app/pat_locomotion_scenarios.hpp"
-#include "sim_host/app/pat_push_sweep.hpp"
-#include "sim_host/app/pat_push_sweep_figures.hpp"
-#include "sim_host/app/pat_push_sweep_outputs.hpp"
+#include "sim_host/scenarios/pat_locomotion_scenario.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep_figures.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep_outputs.hpp"
 
 namespace {
 

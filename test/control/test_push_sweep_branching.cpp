@@ -1,4 +1,4 @@
-// The push sweep at scale (sim_host/app/pat_push_sweep_branching.hpp): trials branched from a saved lead-in give
+// The push sweep at scale (sim_host/experiments/push_recovery/push_sweep_branching.hpp): trials branched from a saved lead-in give
 // exactly the rows of trials simulated from the start (an independent path: runPushTrial on threads), a killed
 // sweep continues from its trials.csv to the same result, shards merge into the one-machine result, and files of
 // another sweep, missing or doubled shards, and bad shard specifications are refused.
@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "sim_host/app/pat_push_sweep.hpp"
-#include "sim_host/app/pat_push_sweep_branching.hpp"
-#include "sim_host/app/pat_push_sweep_outputs.hpp"
-#include "sim_host/app/pat_push_sweep_work_queue.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep_branching.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep_outputs.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep_work_queue.hpp"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <string>
 
 #include "firmware/control/locomotion_config_file.hpp"
-#include "sim_host/app/pat_stepping_setup.hpp"
+#include "sim_host/scenarios/pat_stepping_setup.hpp"
 
 namespace {
 

@@ -12,7 +12,7 @@
 set -uo pipefail
 build=$1 src=$2 scenario=$3
 fw=$build/firmware/app/pat-firmware
-sim=$build/sim_host/app/pat-sim
+sim=$build/sim_host/pat-sim
 ctl=$build/firmware/app/pat-ctl
 work=$(mktemp -d /tmp/pat-hil-test.XXXXXX)
 fw_pid=""

@@ -20,20 +20,20 @@ per_tick() {  # ticks -> the --expect list
   local n=$1 s=$(( $1 / 5 ))
   echo "/robot_description=rmpwbc.RobotDescription:1,/tf=foxglove.FrameTransforms:$n,/joint_states=rmpwbc.JointStates:$n,/sensors=rmpwbc.SensorFrame:$n,/base_state=rmpwbc.BaseState:$n,/controller/status=rmpwbc.ControllerStatus:$n,/feet=rmpwbc.Feet:$n,/timing=rmpwbc.Timing:$n,/scene=foxglove.SceneUpdate:$s"
 }
-"$build/sim_host/app/pat-sim" step --duration 0.4 --log "$work/step.mcap" > "$work/step.out" || { cat "$work/step.out"; fail "pat-sim step"; }
+"$build/sim_host/pat-sim" step --duration 0.4 --log "$work/step.mcap" > "$work/step.out" || { cat "$work/step.out"; fail "pat-sim step"; }
 grep -q "wrote $work/step.mcap" "$work/step.out" || fail "pat-sim step did not report the log"
 check "$work/step.mcap" --expect "$(per_tick 200)"
-"$build/sim_host/app/pat-sim" push --duration 2.3 --push-force 60 --push-start 2.14 --log "$work/push.mcap" > "$work/push.out"
+"$build/sim_host/pat-sim" push --duration 2.3 --push-force 60 --push-start 2.14 --log "$work/push.mcap" > "$work/push.out"
 rc=$?; [ $rc -le 1 ] || { cat "$work/push.out"; fail "pat-sim push exit $rc"; }
 check "$work/push.mcap" --expect "$(per_tick 1150)"
 # Without the collision RMPs no capsule pair is evaluated: the distance is null, not a number.
-"$build/sim_host/app/pat-sim" push --strategy no-avoidance --duration 2.3 --push-force 60 --push-start 2.14 \
+"$build/sim_host/pat-sim" push --strategy no-avoidance --duration 2.3 --push-force 60 --push-start 2.14 \
   --log "$work/push_no_avoidance.mcap" > "$work/push_na.out"
 rc=$?; [ $rc -le 1 ] || { cat "$work/push_na.out"; fail "pat-sim push --strategy no-avoidance exit $rc"; }
 check "$work/push_no_avoidance.mcap" --expect "$(per_tick 1150)"
 
 # 3. A bad --log is a usage error before the run.
-"$build/sim_host/app/pat-sim" step --duration 0.1 --log /nonexistent-folder/x.mcap > "$work/bad.out" 2>&1
+"$build/sim_host/pat-sim" step --duration 0.1 --log /nonexistent-folder/x.mcap > "$work/bad.out" 2>&1
 [ $? -eq 2 ] && grep -q "nonexistent-folder" "$work/bad.out" || { cat "$work/bad.out"; fail "bad --log not refused"; }
 
 # 4. The checker itself fails on a damaged file or a wrong expectation (so that the checks above can fail).

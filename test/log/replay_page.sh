@@ -10,7 +10,7 @@ command -v node >/dev/null || fail "node not found: scripts/install-deps.sh inst
 [ -x /usr/bin/chromium ] || fail "/usr/bin/chromium not found: scripts/install-deps.sh installs Debian's chromium"
 [ -f "$build/replay/index.html" ] || fail "$build/replay/index.html missing: build the target replay_page"
 # A push hard enough to move the base: the second screenshot must show it elsewhere.
-"$build/sim_host/app/pat-sim" push --duration 3.0 --push-force 110 --push-start 2.14 --log "$work/push.mcap" > "$work/push.out"
+"$build/sim_host/pat-sim" push --duration 3.0 --push-force 110 --push-start 2.14 --log "$work/push.mcap" > "$work/push.out"
 rc=$?; [ $rc -le 1 ] || { cat "$work/push.out"; fail "pat-sim push exit $rc"; }
-node "$src/tools/replay/check_page.mjs" "$build/sim_host/app/pat-sim" "$work/push.mcap" "$work/shots" 1.0,2.9 ||
+node "$src/tools/replay/check_page.mjs" "$build/sim_host/pat-sim" "$work/push.mcap" "$work/shots" 1.0,2.9 ||
   fail "check_page"

@@ -2,7 +2,7 @@
 // one core (one world, one thread). Reported as the counter "rtf".
 #include <benchmark/benchmark.h>
 
-#include "sim_host/app/pat_scenarios.hpp"
+#include "sim_host/scenarios/pat_stand_scenario.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <thread>
 
-#include "sim_host/app/pat_scenarios.hpp"
+#include "sim_host/scenarios/pat_stand_scenario.hpp"
 #include "sim_host/plot/svg_plot.hpp"
 
 namespace rmpwbc::sim {

@@ -1,4 +1,4 @@
-// Pat's run replay: reads a pat-sim MCAP log (sim_host/app/pat_run_log.hpp) with @mcap/core and plays it with
+// Pat's run replay: reads a pat-sim MCAP log (sim_host/scenarios/pat_run_log.hpp) with @mcap/core and plays it with
 // three.js: the base box and the leg capsules (red while two overlap) from /scene and /tf, the foot paths with
 // touchdown markers and planned footholds (/feet, /controller/status), the stepping region of the swing foot, the
 // push as an arrow, the capsule distance in the heads-up display; a time slider and play/pause.

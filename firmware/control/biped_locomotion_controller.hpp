@@ -47,6 +47,9 @@ struct LocomotionStatus {
   std::array<Eigen::Vector3d, kFeet> swing_reference{};
   bool footstep_planned = false;                      // TVR ran this tick
   bool footstep_clamped = false;                      // ... and the stepping region moved its footstep
+  bool footstep_replanned = false;                    // ... and it was a disturbance replan (not the swing's plan)
+  int swing_plans = 0;                                // footstep plans in the current swing so far
+  double plan_deviation = 0.0;  // m/s, |planner CoM velocity - the last plan's prediction| (swing, after a plan)
   Eigen::Vector2d unclamped_footstep = Eigen::Vector2d::Zero();
   mpc::MpcStatus mpc = mpc::MpcStatus::kDisabled;    // of the last result applied
   bool mpc_solved = false;                            // an MPC request was posted this tick (solved inline or not)
@@ -235,7 +238,15 @@ class BipedLocomotionController {
       }
       was_in_contact_[f] = contact;
     }
-    if (gs.footstep_plan_due && gs.phase == gait::PhaseKind::kSwing) {
+    if (gs.phase != gait::PhaseKind::kSwing) {
+      status_.swing_plans = 0;
+      return;
+    }
+    status_.plan_deviation = status_.swing_plans > 0 ? planDeviation(gs, e) : 0.0;
+    const bool replan = status_.swing_plans > 0 && config_.tvr_replan_velocity_error > 0.0 &&
+                        gs.time_to_touchdown >= config_.tvr_replan_min_time &&
+                        status_.plan_deviation > config_.tvr_replan_velocity_error;
+    if (gs.footstep_plan_due || replan) {
       const int f = gait::index(gs.phase_foot);
       planning::TvrInput in;
       in.com_position = data_.com_position.template head<2>();
@@ -260,10 +271,28 @@ class BipedLocomotionController {
         swing_[f].retarget(target, t);
         status_.swing_target[f] = swing_[f].target();
         status_.footstep_planned = true;
+        status_.footstep_replanned = replan;
         status_.footstep_clamped = tvr_output_.steps[0].clamped;
         status_.unclamped_footstep = tvr_output_.unclamped_footstep;
+        ++status_.swing_plans;
+        // What the next ticks' velocity is compared with: this plan's pendulum, from the state it was planned on.
+        plan_state_ = planning::LipState{in.com_position, in.com_velocity};
+        plan_stance_ = in.stance_foot;
+        plan_omega_ = planning::lipOmega(config_.tvr.gravity, in.com_height);
+        plan_time_ = t;
       }
     }
+  }
+
+  // A swing tick after a plan: how far has the CoM left the plan's pendulum (a push)? The planner's velocity
+  // against the velocity the plan's LIP, rolled about the same stance foot, predicts for now.
+  [[nodiscard]] double planDeviation(const gait::GaitState& gs, const Estimate& e) const {
+    const Eigen::Vector2d velocity = config_.tvr_model_com_velocity
+                                         ? Eigen::Vector2d(data_.com_velocity.template head<2>())
+                                         : Eigen::Vector2d(e.planner_com_velocity.template head<2>());
+    const planning::LipState predicted =
+        planning::propagateLip(plan_state_, plan_stance_, plan_omega_, gs.time - plan_time_);
+    return (velocity - predicted.velocity).norm();
   }
 
   // Posts an MPC request once per mpc_period_ticks and applies each result mpc_latency_ticks later (solved inline,
@@ -499,6 +528,11 @@ class BipedLocomotionController {
   std::int64_t mpc_due_tick_ = 0;
   std::int64_t tick_ = 0;          // controller ticks since start
   planning::TvrOutput tvr_output_{};
+  // The last footstep plan's pendulum (disturbance replanning): state, pivot, omega and time it was planned at.
+  planning::LipState plan_state_{};
+  Eigen::Vector2d plan_stance_ = Eigen::Vector2d::Zero();
+  double plan_omega_ = 1.0;
+  double plan_time_ = 0.0;
   std::array<Eigen::Vector3d, kFeet> mpc_forces_{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Status status_{};
 
@@ -535,6 +569,7 @@ ControllerResult BipedLocomotionController<Robot, kMaxCollisionPairs, kMpcHorizo
   Status& st = status_;
   st.time = t;
   st.footstep_planned = false;
+  st.footstep_replanned = false;
   st.mpc_solved = false;
   st.mpc_applied = false;
   request_posted_ = false;
@@ -610,6 +645,10 @@ const char* BipedLocomotionController<Robot, kMaxCollisionPairs, kMpcHorizon>::a
   if (!(c.body_height > 0.1 && c.body_height < 1.0)) return "body_height must lie in (0.1, 1.0) m";
   if (!(c.weight_shift_com_offset >= 0.0 && c.weight_shift_kp >= 0.0 && c.weight_shift_kd >= 0.0)) {
     return "weight_shift_offset, weight_shift_kp and weight_shift_kd must be finite and >= 0";
+  }
+  if (!(c.tvr_replan_velocity_error >= 0.0 && c.tvr_replan_min_time >= 0.0) ||
+      !std::isfinite(c.tvr_replan_velocity_error) || !std::isfinite(c.tvr_replan_min_time)) {
+    return "tvr replan_velocity_error and replan_min_time must be finite and >= 0";
   }
   if (c.mpc_period_ticks < 1) return "mpc_period_ticks must be >= 1";
   // One request in flight at a time: a result must be due before the next request is posted.

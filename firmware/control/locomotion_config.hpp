@@ -34,6 +34,14 @@ struct LocomotionConfig {
   bool mpc_reference_at_com = false;   // MPC x/y reference (lever-arm linearisation point): current CoM, else fixed
   bool tvr_model_com_velocity = false; // TVR CoM velocity: the model's (from the estimate), else the planner's
   bool tvr_heading_from_yaw = false;   // TVR heading frame: the estimated yaw, else the world frame
+  // Disturbance replanning. The footstep is planned once per swing, at gait.footstep_plan_fraction (the paper: at
+  // mid-swing). A push that begins just before that instant, or after it, is not in the plan: the swing lands
+  // where the undisturbed pendulum would have needed it and the disturbance falls to the next step. With a
+  // positive threshold, every later tick of the swing compares the planner's CoM velocity with the velocity the
+  // plan's pendulum (rolled about the stance foot from the plan's state) predicts for that tick, and plans again
+  // when they differ by more than the threshold, until tvr_replan_min_time before touchdown.
+  double tvr_replan_velocity_error = 0.0;  // m/s; 0: plan once per swing
+  double tvr_replan_min_time = 0.05;       // s; no replanning closer than this to touchdown
   wbc::WbcConfig wbc{};
   estimation::EstimatorSettings estimator{};
   safety::SafetyLimits safety{};

@@ -52,8 +52,13 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
   c.tvr.region.side_by_side_min_width =
       f.getDouble("tvr.side_by_side_min_width", c.tvr.region.side_by_side_min_width, 0.0, 2.0);
   c.tvr.region.crossing_clearance = f.getDouble("tvr.crossing_clearance", c.tvr.region.crossing_clearance, 0.0, 2.0);
+  c.tvr.region.crossing_clearance_slope =
+      f.getDouble("tvr.crossing_clearance_slope", c.tvr.region.crossing_clearance_slope, 0.0, 10.0);
   c.tvr_model_com_velocity = f.getBool("tvr.model_com_velocity", c.tvr_model_com_velocity);
   c.tvr_heading_from_yaw = f.getBool("tvr.heading_from_yaw", c.tvr_heading_from_yaw);
+  c.tvr_replan_velocity_error =
+      f.getDouble("tvr.replan_velocity_error", c.tvr_replan_velocity_error, 0.0, 10.0);
+  c.tvr_replan_min_time = f.getDouble("tvr.replan_min_time", c.tvr_replan_min_time, 0.0, 1.0);
   // [swing]
   c.swing.apex_height = f.getDouble("swing.apex_height", c.swing.apex_height, 0.0, 0.5);
   c.swing.min_replan_time = f.getDouble("swing.min_replan_time", c.swing.min_replan_time, 0.0, 1.0);

@@ -3,13 +3,17 @@
 // Conservative region (the paper's baseline, after Kim et al.): a left swing lands only to the left of the stance
 // foot by at least `conservative_min_width`, a right swing only to the right; the legs never cross.
 // Extended region (the paper's proposal): the whole kinematically reachable box, leg crossing allowed up to
-// `max_crossing`, minus a keep-out rectangle around the stance foot: a footstep whose lateral offset to its own
-// side is below `side_by_side_min_width` (feet too close side by side, or crossed) must land at least
-// `crossing_clearance` ahead of or behind the stance foot. Pat's shanks are near-parallel in the sagittal plane,
-// so the fore-aft offset of the feet is about the shanks' clearance where they cross: a crossed stance with the
-// feet level in x would put one shank through the other, however well the swing avoided it on the way.
-// Both are clamps: a planned footstep outside the region is moved to the nearest admissible point along each axis,
-// and out of the keep-out rectangle across its nearer edge (fore-aft ties go forward).
+// `max_crossing`, minus a keep-out around the stance foot where the stance itself would put the legs into each
+// other, however well the swing avoided the stance leg on the way: a footstep whose lateral offset to its own side
+// o is below `side_by_side_min_width` (feet too close side by side, or crossed) must land at least
+//     crossing_clearance - crossing_clearance_slope * o
+// ahead of or behind the stance foot. The deeper the crossing, the further apart fore-aft the feet must be: the
+// shanks converge toward the knees, so at a crossed stance they meet above the feet, closer fore-aft than the feet
+// are. The keep-out is a trapezoid (a rectangle for slope 0), its edges derived from the legs' capsules
+// (test/control/crossing_geometry_probe, sim_host/README.md).
+// Both are clamps: a planned footstep outside the region is moved to the nearest admissible point (the Euclidean
+// projection: along each axis into the box, and out of the keep-out across its nearest edge; fore-aft ties go
+// forward).
 #pragma once
 
 #include <Eigen/Core>
@@ -28,8 +32,10 @@ struct SteppingRegionParameters {
   double max_outward = 0.45;             // m, largest lateral offset to the swing foot's own side
   double conservative_min_width = 0.10;  // m, conservative: smallest lateral offset to the own side
   double max_crossing = 0.12;            // m, extended: largest lateral offset to the other side (leg crossing)
-  double side_by_side_min_width = 0.08;  // m, extended: keep-out rectangle's lateral edge (own side)
-  double crossing_clearance = 0.08;      // m, extended: keep-out rectangle's fore-aft half-length
+  double side_by_side_min_width = 0.08;  // m, extended: keep-out's lateral edge (own side)
+  double crossing_clearance = 0.08;      // m, extended: keep-out's fore-aft half-length at own-side offset 0
+  double crossing_clearance_slope = 0.0; // (-), extended: half-length added per m of crossing (removed per m of
+                                         // own-side offset)
 };
 
 enum class RegionError : std::uint8_t { kNone, kNonFinite, kBadForwardLimits, kBadLateralLimits, kBadKeepOut };
@@ -42,8 +48,9 @@ constexpr const char* toString(RegionError error) {
     case RegionError::kBadLateralLimits:
       return "need 0 <= conservative_min_width < max_outward and max_crossing >= 0";
     case RegionError::kBadKeepOut:
-      return "need 0 <= side_by_side_min_width <= max_outward and 0 <= crossing_clearance <= min(-min_forward, "
-             "max_forward)";
+      return "need 0 <= side_by_side_min_width <= max_outward, crossing_clearance_slope >= 0, the keep-out's "
+             "half-length crossing_clearance - slope * side_by_side_min_width >= 0 and, at max_crossing, "
+             "crossing_clearance + slope * max_crossing <= min(-min_forward, max_forward)";
   }
   return "unknown";
 }

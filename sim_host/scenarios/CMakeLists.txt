@@ -1,7 +1,8 @@
 # Pat's closed-loop runs in the ODE world: stepping in place and a push under the full controller
 # (pat_locomotion_scenario), the placeholder stand (pat_stand_scenario), and the run's MCAP log (pat_run_log).
 # Every experiment and the pat-sim tool build on these.
-add_library(rmpwbc_pat_scenarios STATIC pat_stand_scenario.cpp pat_locomotion_scenario.cpp pat_run_log.cpp)
+add_library(rmpwbc_pat_scenarios STATIC pat_stand_scenario.cpp pat_locomotion_scenario.cpp pat_run_log.cpp
+            pat_step_report.cpp)
 add_library(rmpwbc::pat_scenarios ALIAS rmpwbc_pat_scenarios)
 target_link_libraries(rmpwbc_pat_scenarios PUBLIC rmpwbc::sim rmpwbc::sim_stand rmpwbc::sim_plot rmpwbc::pat_locomotion
                       rmpwbc::locomotion_config rmpwbc::log)

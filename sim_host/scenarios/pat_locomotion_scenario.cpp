@@ -127,6 +127,8 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   double penetration_at_fall = 0.0;
   bool commanded = false;
   Pat::Data truth{};
+  std::optional<StepReportRecorder> steps;
+  if (o.record_steps) steps.emplace(config);
   const auto t0 = std::chrono::steady_clock::now();
   sim->run(*controller, ticks, [&](const PatSimulation& s, const control::TickRecord& record) {
     if (o.true_state) controller->overrideState(s.q(), s.v());
@@ -308,12 +310,17 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
       if (o.on_frame) o.on_frame(fr);
       if (o.record_frames) r.frames.push_back(fr);
     }
+    if (steps) {
+      Pat::computeCenterOfMass(truth);
+      steps->observe(s, *controller, truth);
+    }
     // A stopped or fallen robot teaches nothing more after half a second (after the fall itself, for sweeps).
     if (o.on_branch && s.tick() == o.branch_tick && !o.on_branch(*sim)) return false;
     if (s.fall().fallen()) return !(s.time() > s.fall().fallTime() + o.time_after_fall);
     return !(r.safety_stop && s.time() > r.safety_time + 0.5);
   });
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (steps) r.steps = steps->steps();
   if (r.tracking_ticks == 0) {
     r.max_height_error = std::numeric_limits<double>::quiet_NaN();
     r.max_yaw = std::numeric_limits<double>::quiet_NaN();

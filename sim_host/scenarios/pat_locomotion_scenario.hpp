@@ -15,6 +15,7 @@
 
 #include "firmware/control/locomotion_config.hpp"
 #include "sim_host/scenarios/pat_run_frame.hpp"
+#include "sim_host/scenarios/pat_step_report.hpp"
 #include "sim_host/scenarios/pat_stepping_setup.hpp"
 #include "sim_host/simulation/run_recorder.hpp"
 
@@ -54,6 +55,8 @@ struct LocomotionScenarioOptions {
   // show the fall. Sweep trials end at the fall (0): a fallen trial has failed whatever follows, and what follows
   // (legs folding on the ground) is no step. A safety stop without a fall always runs on for 0.5 s.
   double time_after_fall = 0.5;
+  // One record per swing in result.steps (pat_step_report.hpp): plans, footholds, margins. Off for sweeps.
+  bool record_steps = false;
 };
 
 struct Touchdown {
@@ -88,6 +91,7 @@ struct LocomotionScenarioResult {
   double real_time_factor = 0.0;
   RunRecorder table;                  // one row per control tick (columns and units: locomotionColumns())
   std::vector<PatRunFrame> frames;    // one per control tick, if options.record_frames
+  std::vector<StepRecord> steps;      // one per swing, if options.record_steps
   [[nodiscard]] bool success() const { return !fallen && !safety_stop && self_collisions == 0; }
 };
 

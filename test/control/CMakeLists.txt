@@ -47,3 +47,6 @@ rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwb
 # Development probe (not a test): the shank collision RMP's terms in a push's crossing step; see crossing_probe.cpp.
 add_executable(crossing_probe crossing_probe.cpp)
 target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::push_recovery rmpwbc::sim)
+# Development probe (not a test): which crossed stances the legs' capsules allow; see crossing_geometry_probe.cpp.
+add_executable(crossing_geometry_probe crossing_geometry_probe.cpp)
+target_link_libraries(crossing_geometry_probe PRIVATE rmpwbc::pat_scenarios)

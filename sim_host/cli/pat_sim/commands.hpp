@@ -22,8 +22,9 @@ struct LocomotionCommandOptions {
   LocomotionScenarioOptions scenario;
   std::string out;
   std::string log;  // MCAP run log (pat_run_log.hpp)
+  bool print_steps = false;  // --steps (pat_step_report.hpp)
 };
-// --duration, --seed, --config, --true-state, --out, --log.
+// --duration, --seed, --config, --true-state, --out, --log, --steps.
 void addLocomotionOptions(CLI::App& app, LocomotionCommandOptions& options);
 // Checks --out, runs the scenario, prints its summary; 0 recovered, 1 fell/stopped/collided.
 int runLocomotionCommand(const LocomotionCommandOptions& options);

@@ -23,6 +23,9 @@ void addLocomotionOptions(CLI::App& app, LocomotionCommandOptions& o) {
                  "write the run as an MCAP log for Foxglove and the replay page (pat-sim view): transforms, joint "
                  "states, sensors, estimate vs truth, controller status, 3D scene")
       ->type_name("FILE.mcap");
+  app.add_flag("--steps", o.print_steps,
+               "print one line per step (plans, footholds, capture point, margins; push runs: from the step before "
+               "the push); --out also writes them as steps.csv");
 }
 
 int runLocomotionCommand(const LocomotionCommandOptions& options) {
@@ -38,10 +41,14 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
     }
   }
   LocomotionScenarioOptions run_options = lo;
+  run_options.record_steps = options.print_steps || !options.out.empty();
   // Encoded tick by tick as the run goes: a long run needs no memory per tick for its log.
   if (log) run_options.on_frame = [&log](const PatRunFrame& f) { log->record(f); };
   const LocomotionScenarioResult r = runLocomotionScenario(run_options);
-  if (!options.out.empty()) writeLocomotionOutputs(lo, r, options.out);
+  if (!options.out.empty()) {
+    writeLocomotionOutputs(lo, r, options.out);
+    writeStepReportCsv(r.steps, options.out + "/steps.csv");
+  }
   if (log) log->close();
   const bool push = lo.scenario == "push";
   std::printf("%s%s%s: %s after %.3f s simulated (%.2f s wall, real-time factor %.1f), %s state\n",
@@ -63,8 +70,9 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
   }
   std::printf("  leg self-collisions %llu (deepest %.4f m, min clearance %.4f m)\n",
               static_cast<unsigned long long>(r.self_collisions), r.max_penetration, r.min_capsule_clearance);
+  if (options.print_steps) printStepReport(r.steps, push ? lo.push_start - 0.3 : 0.0, stdout);
   if (!options.out.empty()) {
-    std::printf("  wrote %s/%s.{csv,json,svg}, %s_columns.csv and %s_feet.svg\n", options.out.c_str(),
+    std::printf("  wrote %s/%s.{csv,json,svg}, %s_columns.csv, %s_feet.svg and steps.csv\n", options.out.c_str(),
                 lo.scenario.c_str(), lo.scenario.c_str(), lo.scenario.c_str());
   }
   if (log) {

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "firmware/config/config_file.hpp"
 #include "sim_host/experiments/push_recovery/push_sweep.hpp"
 #include "sim_host/experiments/push_recovery/push_sweep_runner.hpp"
 #include "sim_host/experiments/push_recovery/push_sweep_outputs.hpp"
@@ -21,6 +22,8 @@ struct SweepCommandOptions {
   PushSweep sweep;
   std::string forces, directions, instants, strategies;
   long long seeds = 1;
+  long long first_seed = 1;
+  std::vector<std::string> set;  // --set key=value
   long long threads = std::min(1024u, std::max(1u, std::thread::hardware_concurrency()));
   std::string out = "out/sweep";
   std::string shard;       // --shard i/N
@@ -34,23 +37,35 @@ int runSweep(SweepCommandOptions& options) {
     if (!options.directions.empty()) sweep.directions_deg = parseValueRange("--directions", options.directions);
     if (!options.instants.empty()) sweep.instants = parsePushInstants("--instants", options.instants);
     if (!options.strategies.empty()) sweep.strategies = parsePushStrategies("--strategies", options.strategies);
+    for (const std::string& s : options.set) sweep.overrides.push_back(rmpwbc::config::parseValueOverride(s));
   } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  } catch (const rmpwbc::config::ConfigError& e) {
     throw UsageError(e.what());
   }
   sweep.seeds = static_cast<int>(options.seeds);
+  sweep.first_seed = static_cast<std::uint64_t>(options.first_seed);
   const int threads = static_cast<int>(options.threads);
   PushSweepPlan plan;
   try {
     plan = planPushSweep(sweep);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
+  } catch (const rmpwbc::config::ConfigError& e) {
+    if (sweep.overrides.empty()) throw;
+    throw UsageError(e.what());
   }
   prepareOutputFolder(options.out);  // before the sweep has run, not after
 
-  std::printf("sweep: %zu trials = %zu forces x %zu directions x %zu instants x %zu strategies x %d seed%s, on %d "
+  std::printf("sweep: %zu trials = %zu forces x %zu directions x %zu instants x %zu strategies x %d seed%s%s, on %d "
               "thread%s\n",
               plan.trials.size(), sweep.forces.size(), sweep.directions_deg.size(), sweep.instants.size(),
-              sweep.strategies.size(), sweep.seeds, sweep.seeds == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
+              sweep.strategies.size(), sweep.seeds, sweep.seeds == 1 ? "" : "s",
+              sweep.first_seed == 1 ? ""
+                                    : (" from " + std::to_string(sweep.first_seed) + " to " +
+                                       std::to_string(sweep.first_seed + static_cast<std::uint64_t>(sweep.seeds) - 1))
+                                          .c_str(),
+              threads, threads == 1 ? "" : "s");
   std::printf("  push %.3f s, failure within %.1f s after it; instants (gait period %.3f s):", sweep.push_duration,
               sweep.evaluation_window, plan.gait.period);
   for (PushInstant instant : sweep.instants) {
@@ -87,7 +102,14 @@ Command addSweepCommand(CLI::App& root) {
       ->type_name("LIST");
   app->add_option("--strategies", o->strategies, "of baseline,proposed,no-avoidance (default baseline,proposed)")
       ->type_name("LIST");
-  addInteger(*app, "--seeds", o->seeds, "seeds 1..n per push (default 1); seed k is pat-sim push --seed k", 1, 100000);
+  addInteger(*app, "--seeds", o->seeds,
+             "n seeds per push, from --first-seed (default 1); seed k is pat-sim push --seed k", 1, 100000);
+  app->add_option("--set", o->set,
+                  "replace a value of the configuration file, e.g. --set collision.kd=80 (repeatable; the sweep's "
+                  "sweep.cfg has it): tuning runs")
+      ->type_name("KEY=VALUE");
+  addInteger(*app, "--first-seed", o->first_seed,
+             "the first seed (default 1): tune on one range of seeds, report on another", 1, 1000000000);
   addInteger(*app, "--threads", o->threads, "worker processes (threads with --no-branch; default: the hardware's thread count)", 1, 1024);
   app->add_option("--out", o->out, "where sweep.csv, sweep.json, sweep.svg go (default out/sweep)")
       ->type_name("FOLDER");
@@ -95,7 +117,8 @@ Command addSweepCommand(CLI::App& root) {
                   "controller configuration (default: the source tree's sim_host/config/pat.cfg)")
       ->type_name("FILE");
   app->add_flag("--true-state", o->sweep.true_state, "feed the controller the simulator's true state");
-  app->add_option("--shard", o->shard, "run one N-th of the lead-in groups, i of N (1-based); merge with pat-sim sweep-merge")
+  app->add_option("--shard", o->shard, "run one N-th of the lead-in groups: shard i of N, i = 0..N-1 (groups g with g % N == i); merge the shards "
+                 "with pat-sim sweep-merge")
       ->type_name("i/N");
   app->add_flag("--no-branch", o->no_branch,
                 "simulate every trial from the start on threads instead of branching from saved lead-ins");

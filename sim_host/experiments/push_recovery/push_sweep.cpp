@@ -172,6 +172,7 @@ void validatePushSweep(const PushSweep& s) {
   if (s.strategies.empty()) bad("no strategies given");
   if (hasDuplicates(s.strategies)) bad("a strategy is listed twice");
   if (s.seeds < 1) bad("seeds must be >= 1");
+  if (s.first_seed < 1 || s.first_seed > 1000000000) bad("first seed must lie in [1, 1e9]");
   if (!(s.push_duration > 0.0) || s.push_duration > 1.0) bad("push duration must lie in (0, 1] s");
   if (!(s.evaluation_window > 0.0) || s.evaluation_window > 60.0) bad("evaluation window must lie in (0, 60] s");
   if (!(s.cycle_after >= 0.0) || s.cycle_after > 600.0) bad("cycle_after must lie in [0, 600] s");
@@ -251,6 +252,10 @@ PushSweepPlan planPushSweep(const PushSweep& sweep) {
   plan.config_path = sweep.config_path.empty() ? std::string(RMPWBC_DEFAULT_CONFIG) : sweep.config_path;
   // The same checks as every configuration read (regular, bounded, non-empty, complete), keeping the text.
   config::ConfigFile parsed = config::ConfigFile::load(plan.config_path, &plan.config_text);
+  if (!sweep.overrides.empty()) {
+    plan.config_text = config::applyValueOverrides(plan.config_text, sweep.overrides, plan.config_path);
+    parsed = config::ConfigFile::parse(plan.config_text, plan.config_path + " (with --set)");
+  }
   control::readLocomotionConfig(parsed, plan.config);
   parsed.requireAllConsumed();
   parsed.requireAllPresent();
@@ -261,7 +266,8 @@ PushSweepPlan planPushSweep(const PushSweep& sweep) {
   for (PushInstant instant : sweep.instants) {
     for (double force : sweep.forces) {
       for (double direction : sweep.directions_deg) {
-        for (int seed = 1; seed <= sweep.seeds; ++seed) {
+        for (std::uint64_t seed = sweep.first_seed; seed < sweep.first_seed + static_cast<std::uint64_t>(sweep.seeds);
+             ++seed) {
           for (PushStrategy strategy : sweep.strategies) {
             PushTrial t;
             t.strategy = strategy;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/config/config_overrides.hpp"
 #include "firmware/control/locomotion_config.hpp"
 #include "firmware/gait/gait_types.hpp"
 #include "sim_host/scenarios/pat_locomotion_scenario.hpp"
@@ -43,11 +44,17 @@ struct PushSweep {
   std::vector<double> directions_deg = rangeValues({0.0, 315.0, 45.0});    // 0 = +x (forward), 90 = +y (left)
   std::vector<PushInstant> instants = {PushInstant::kT1, PushInstant::kT2, PushInstant::kT3, PushInstant::kT4};
   std::vector<PushStrategy> strategies = {PushStrategy::kBaseline, PushStrategy::kProposed};
-  int seeds = 1;                   // trials per (force, direction, instant, strategy): seeds 1..seeds
+  int seeds = 1;                   // trials per (force, direction, instant, strategy): seeds first_seed.. (seeds of them)
+  // The first seed. Tuning runs on one range of seeds (training) and results are reported on another, never
+  // tuned on (held out): a figure measured on the seeds a setting was chosen on is not a result.
+  std::uint64_t first_seed = 1;
   double push_duration = 0.02;     // s (paper: 20 ms)
   double evaluation_window = 3.0;  // s after the push start (paper: 3 s); the trial's simulated time ends there
   double cycle_after = 2.0;        // s, the instants lie in the first gait cycle starting at or after this time
   std::string config_path;         // empty: the source tree's sim_host/config/pat.cfg
+  // Values replacing the file's (pat-sim sweep --set key=value: tuning runs); the plan's configuration text, and
+  // so sweep.cfg, has them.
+  std::vector<config::ValueOverride> overrides;
   bool true_state = false;         // feed the controller the simulator's state instead of the estimate
 };
 

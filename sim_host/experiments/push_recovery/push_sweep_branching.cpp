@@ -301,6 +301,9 @@ std::string describePushSweep(const PushSweepPlan& plan) {
     o += toString(s.strategies[i]);
   }
   o += "\nseeds = " + std::to_string(s.seeds) + "\n";
+  // Written only when it is not the default, so that a sweep from seed 1 keeps the plan (and fingerprint) it had
+  // before seeds could start elsewhere.
+  if (s.first_seed != 1) o += "first_seed = " + std::to_string(s.first_seed) + "\n";
   o += "push_duration = " + exact(s.push_duration) + "\n";
   o += "evaluation_window = " + exact(s.evaluation_window) + "\n";
   o += "cycle_after = " + exact(s.cycle_after) + "\n";
@@ -502,6 +505,9 @@ PushSweepPlan readPushSweepPlan(const std::string& folder, PushSweepShard* shard
     s.instants = parsePushInstants(path, get("instants"));
     s.strategies = parsePushStrategies(path, get("strategies"));
     s.seeds = parseCount(path + " seeds", get("seeds"), 100000);
+    if (text.find("\nfirst_seed = ") != std::string::npos) {
+      s.first_seed = static_cast<std::uint64_t>(parseCount(path + " first_seed", get("first_seed"), 1000000000));
+    }
     s.push_duration = number("push_duration");
     s.evaluation_window = number("evaluation_window");
     s.cycle_after = number("cycle_after");

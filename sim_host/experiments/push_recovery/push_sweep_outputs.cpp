@@ -151,6 +151,7 @@ void writePushSweepJson(const PushSweepPlan& plan, const PushSweepSummary& summa
     << "    \"strategies\": "
     << jsonArray(sweep.strategies, [](PushStrategy s) { return jsonString(toString(s)); }) << ",\n"
     << "    \"seeds\": " << sweep.seeds << ",\n"
+    << (sweep.first_seed != 1 ? "    \"first_seed\": " + std::to_string(sweep.first_seed) + ",\n" : std::string())
     << "    \"push_duration_s\": " << jsonNumber(sweep.push_duration) << ",\n"
     << "    \"evaluation_window_s\": " << jsonNumber(sweep.evaluation_window) << ",\n"
     << "    \"cycle_after_s\": " << jsonNumber(sweep.cycle_after) << ",\n"

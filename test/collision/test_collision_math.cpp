@@ -55,7 +55,11 @@ TEST(ApfRepulsion, ForceAlongTheNormalLinearInDistanceAndZeroBeyondRange) {
   p.kp = 123.0;
   p.range = 0.04;
   for (int trial = 0; trial < 200; ++trial) {
-    const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order: last argument first.
+    const double nz = g(rng);
+    const double ny = g(rng);
+    const double nx = g(rng);
+    const Eigen::Vector3d n = Eigen::Vector3d(nx, ny, nz).normalized();
     const double lambda = 0.05 + std::abs(g(rng));
     const double h = -0.02 + 0.08 * std::abs(g(rng)) / 3.0;
     const collision::ApfWitnessForces f = collision::apfWitnessForces(h, n, lambda, p);

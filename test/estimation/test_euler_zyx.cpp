@@ -26,7 +26,9 @@ TEST(EulerZyx, RecoversTheAnglesOfRandomRotations) {
   std::uniform_real_distribution<double> yaw(-pi + 1e-6, pi - 1e-6), pitch(-0.5 * pi + 1e-3, 0.5 * pi - 1e-3),
       roll(-pi + 1e-6, pi - 1e-6);
   for (int i = 0; i < 10000; ++i) {
-    const double y = yaw(rng), p = pitch(rng), r = roll(rng);
+    const double y = yaw(rng);
+    const double p = pitch(rng);
+    const double r = roll(rng);
     const Eigen::Vector3d e = rmpwbc::estimation::eulerZyx(rotationZyx(y, p, r));
     ASSERT_NEAR(e.x(), y, 1e-9) << i;
     ASSERT_NEAR(e.y(), p, 1e-9) << i;

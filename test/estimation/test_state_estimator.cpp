@@ -95,10 +95,16 @@ TEST(StateEstimator, TracksASwayingBaseWithPlantedFeet) {
     const Eigen::Matrix3d R = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     sensors.timestamp_ns = static_cast<std::int64_t>(t * 1e9);
     sensors.imu.orientation = Eigen::Quaterniond(R);
-    sensors.imu.angular_velocity = Eigen::Vector3d(0.0, 0.0, pose.yaw_rate) +
-                                   Eigen::Vector3d(gyro_noise(rng), gyro_noise(rng), gyro_noise(rng));
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order: last argument first.
+    const double gyro_z = gyro_noise(rng);
+    const double gyro_y = gyro_noise(rng);
+    const double gyro_x = gyro_noise(rng);
+    sensors.imu.angular_velocity = Eigen::Vector3d(0.0, 0.0, pose.yaw_rate) + Eigen::Vector3d(gyro_x, gyro_y, gyro_z);
+    const double accel_z = accel_noise(rng);
+    const double accel_y = accel_noise(rng);
+    const double accel_x = accel_noise(rng);
     sensors.imu.linear_acceleration = R.transpose() * (pose.pdd + Eigen::Vector3d(0.0, 0.0, 9.81)) +
-                                      Eigen::Vector3d(accel_noise(rng), accel_noise(rng), accel_noise(rng));
+                                      Eigen::Vector3d(accel_x, accel_y, accel_z);
     sensors.imu.valid = true;
     for (int j = 0; j < 6; ++j) {
       sensors.joint_position[j] = joints[j] + encoder_noise(rng);

@@ -13,7 +13,10 @@ struct SegmentPair {
 
 inline Eigen::Vector3d randomVector(std::mt19937_64& rng, double scale) {
   std::uniform_real_distribution<double> u(-scale, scale);
-  return {u(rng), u(rng), u(rng)};
+  const double x = u(rng);
+  const double y = u(rng);
+  const double z = u(rng);
+  return {x, y, z};
 }
 
 // kinds: 0 general, 1 parallel, 2 collinear, 3 A is a point, 4 B is a point, 5 both points,

@@ -31,7 +31,11 @@ TEST(JointMapping, ConversionsAreInverseAndTheGainRulePreservesThePdLaw) {
   for (int direction : {1, -1}) {
     JointMotorMap m{"j", 1, MotorType::kAk80_9, direction, 14.0 / 9.0, 0.3};
     for (int i = 0; i < 100; ++i) {
-      const double q = u(rng), qd = u(rng), tau = u(rng), q_des = u(rng), qd_des = u(rng);
+      const double q = u(rng);
+      const double qd = u(rng);
+      const double tau = u(rng);
+      const double q_des = u(rng);
+      const double qd_des = u(rng);
       EXPECT_NEAR(jointPositionFromMotor(m, motorPositionFromJoint(m, q)), q, 1e-14);
       EXPECT_NEAR(jointVelocityFromMotor(m, motorVelocityFromJoint(m, qd)), qd, 1e-14);
       EXPECT_NEAR(jointTorqueFromMotor(m, motorTorqueFromJoint(m, tau)), tau, 1e-14);

@@ -80,7 +80,12 @@ TEST(MitProtocol, CommandRoundTripWithinHalfAStepForEveryMotorType) {
     std::uniform_real_distribution<double> p(r.p_min, r.p_max), v(r.v_min, r.v_max), kp(r.kp_min, r.kp_max),
         kd(r.kd_min, r.kd_max), t(r.t_min, r.t_max);
     for (int i = 0; i < 5000; ++i) {
-      const MitCommand c{p(rng), v(rng), kp(rng), kd(rng), t(rng)};
+      MitCommand c;
+      c.p_des = p(rng);
+      c.v_des = v(rng);
+      c.kp = kp(rng);
+      c.kd = kd(rng);
+      c.t_ff = t(rng);
       CanFrame f;
       ASSERT_TRUE(packCommand(3, c, r, f).ok());
       MitCommand d;

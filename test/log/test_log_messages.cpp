@@ -24,8 +24,14 @@ TEST(LogMessages, TransformTreeComposesToTheWorldPoses) {
   std::array<std::array<double, 4>, 4> r{};
   std::array<Eigen::Quaterniond, 4> world;
   for (int i = 0; i < 4; ++i) {
-    world[i] = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
-    p[i] = {u(rng), u(rng), u(rng)};
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for a call's arguments
+    // (last first) and in a braced list's order (left to right).
+    const double qz = u(rng);
+    const double qy = u(rng);
+    const double qx = u(rng);
+    const double qw = u(rng);
+    world[i] = Eigen::Quaterniond(qw, qx, qy, qz).normalized();
+    for (double& c : p[i]) c = u(rng);
     r[i] = {world[i].x(), world[i].y(), world[i].z(), world[i].w()};
   }
   const Json m = linkTransformsJson(1500000000, {names, parents, p, r});

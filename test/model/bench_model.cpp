@@ -38,8 +38,14 @@ struct States {
       auto& qk = q[static_cast<std::size_t>(k)];
       auto& vk = v[static_cast<std::size_t>(k)];
       qk.setZero();
-      qk.template head<3>() << u(rng), u(rng), u(rng);
-      Eigen::Vector4d quat(u(rng), u(rng), u(rng), u(rng));
+      // One draw per statement (test/lint/check_random_draws.sh), in the comma initialiser's order (left to right)
+      // and in GCC's former order for a constructor's arguments (last first).
+      for (int c = 0; c < 3; ++c) qk[c] = u(rng);
+      const double quat_3 = u(rng);
+      const double quat_2 = u(rng);
+      const double quat_1 = u(rng);
+      const double quat_0 = u(rng);
+      Eigen::Vector4d quat(quat_0, quat_1, quat_2, quat_3);
       qk.template segment<4>(3) = quat.normalized();
       for (int j = 0; j < Robot::kNumJoints; ++j) qk[7 + j] = 1.5 * u(rng);
       for (int j = 0; j < Robot::kNv; ++j) vk[j] = 2.0 * u(rng);

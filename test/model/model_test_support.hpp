@@ -70,7 +70,12 @@ RandomState<Robot> randomState(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   RandomState<Robot> s;
   for (int k = 0; k < 3; ++k) s.q[k] = u(rng);
-  Eigen::Vector4d quat(n(rng), n(rng), n(rng), n(rng));
+  // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order: last argument first.
+  const double quat_3 = n(rng);
+  const double quat_2 = n(rng);
+  const double quat_1 = n(rng);
+  const double quat_0 = n(rng);
+  Eigen::Vector4d quat(quat_0, quat_1, quat_2, quat_3);
   quat.normalize();
   s.q.template segment<4>(3) = quat;
   for (int j = 0; j < Robot::kNumJoints; ++j) s.q[7 + j] = 3.14159 * u(rng);

@@ -63,8 +63,14 @@ TEST(modelFastSinCos, LanesAgreeWithScalar) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> joint(-12.5, 12.5);
   for (int k = 0; k < 10000; ++k) {
-    const L2::Real x2{joint(rng), joint(rng)};
-    const L4::Real x4{joint(rng), joint(rng), joint(rng), joint(rng)};
+    const double a0 = joint(rng);
+    const double a1 = joint(rng);
+    const L2::Real x2{a0, a1};
+    const double b0 = joint(rng);
+    const double b1 = joint(rng);
+    const double b2 = joint(rng);
+    const double b3 = joint(rng);
+    const L4::Real x4{b0, b1, b2, b3};
     L2::Real s2, c2;
     L4::Real s4, c4;
     rmpwbc::model::fastSinCosLanes<2>(x2, s2, c2);

@@ -74,9 +74,15 @@ TEST(EmulatedMotor, PdLawUsesTheDecodedCommandOnTheOutputShaft) {
   EmulatedMotor motor(directJoint(MotorType::kAk80_9), frictionless());
   sendSpecial(motor, SpecialCommand::kEnterMotorMode);
   for (int i = 0; i < 200; ++i) {
-    const MitCommand c{u(rng), u(rng), 5.0 + 4.0 * u(rng), 0.5 + 0.4 * u(rng), u(rng)};
+    MitCommand c;
+    c.p_des = u(rng);
+    c.v_des = u(rng);
+    c.kp = 5.0 + 4.0 * u(rng);
+    c.kd = 0.5 + 0.4 * u(rng);
+    c.t_ff = u(rng);
     sendCommand(motor, c);
-    const double q = 0.2 * u(rng), qd = 0.5 * u(rng);
+    const double q = 0.2 * u(rng);
+    const double qd = 0.5 * u(rng);
     const double tau = motor.step(q, qd, 1e-3);
     const MitCommand& d = motor.lastCommand();
     const double expected = d.kp * (d.p_des - q) + d.kd * (d.v_des - qd) + d.t_ff;

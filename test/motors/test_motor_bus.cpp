@@ -136,7 +136,12 @@ TEST(MotorBus, WriteSendsEachJointCommandOnItsMotorsOutputSide) {
   for (int round = 0; round < 50; ++round) {
     for (int j = 0; j < kJoints; ++j) {
       auto& c = pat.commands.joints[static_cast<std::size_t>(j)];
-      c = {0.5 * u(rng), u(rng), 5.0 + 3.0 * u(rng), 1.5 + 0.5 * u(rng), 2.0 * u(rng), true};
+      c.q_des = 0.5 * u(rng);
+      c.qd_des = u(rng);
+      c.kp = 5.0 + 3.0 * u(rng);
+      c.kd = 1.5 + 0.5 * u(rng);
+      c.tau_ff = 2.0 * u(rng);
+      c.enable = true;
     }
     ASSERT_EQ(pat.driver.write(pat.commands), MotorBusStatus::kOk);
     pat.exchange();

@@ -192,10 +192,23 @@ TEST(ConvexMpc, PredictionMatchesTheNonlinearSimulationOverOneStep) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 10; ++trial) {
     LocomotionLoop loop;
-    loop.sim.position = Eigen::Vector3d(0.01 * u(rng), 0.01 * u(rng), 0.40 + 0.01 * u(rng));
-    loop.sim.velocity = 0.1 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    loop.sim.angular_velocity = 0.2 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    loop.sim.setRpy(Eigen::Vector3d(0.03 * u(rng), 0.03 * u(rng), 1.0 * u(rng)));
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order: last argument first.
+    const double pz = u(rng);
+    const double py = u(rng);
+    const double px = u(rng);
+    loop.sim.position = Eigen::Vector3d(0.01 * px, 0.01 * py, 0.40 + 0.01 * pz);
+    const double vz = u(rng);
+    const double vy = u(rng);
+    const double vx = u(rng);
+    loop.sim.velocity = 0.1 * Eigen::Vector3d(vx, vy, vz);
+    const double wz = u(rng);
+    const double wy = u(rng);
+    const double wx = u(rng);
+    loop.sim.angular_velocity = 0.2 * Eigen::Vector3d(wx, wy, wz);
+    const double yaw = u(rng);
+    const double pitch = u(rng);
+    const double roll = u(rng);
+    loop.sim.setRpy(Eigen::Vector3d(0.03 * roll, 0.03 * pitch, 1.0 * yaw));
     test::SrbSimulation sim = loop.sim;
     const SrbState s = sim.state();
     loop.gait.update(0.0, none());

@@ -25,8 +25,14 @@ TEST(QuinticPolynomial, MeetsBothBoundaryStates) {
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   std::uniform_real_distribution<double> duration(0.02, 1.0);
   for (int i = 0; i < 200; ++i) {
-    const ScalarMotion a{u(rng), u(rng), u(rng)};
-    const ScalarMotion b{u(rng), u(rng), u(rng)};
+    ScalarMotion a;
+    a.position = u(rng);
+    a.velocity = u(rng);
+    a.acceleration = u(rng);
+    ScalarMotion b;
+    b.position = u(rng);
+    b.velocity = u(rng);
+    b.acceleration = u(rng);
     const double t = duration(rng);
     const QuinticPolynomial q(a, b, t);
     expectMotion(q.evaluate(0.0), a, 1e-9);
@@ -89,7 +95,10 @@ TEST(SwingTrajectory, RetargetMidSwingIsContinuousUpToAcceleration) {
     SwingTrajectory swing;
     const double t0 = 1.0;
     const double duration = 0.228;
-    swing.start(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(u(rng), u(rng), 0.0), t0, duration);
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order: last argument first.
+    const double end_y = u(rng);
+    const double end_x = u(rng);
+    swing.start(Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(end_x, end_y, 0.0), t0, duration);
     // Two re-plans at random times (ordered), one possibly before and one after the apex.
     double a = when(rng);
     double b = when(rng);
@@ -97,7 +106,10 @@ TEST(SwingTrajectory, RetargetMidSwingIsContinuousUpToAcceleration) {
     for (double fraction : {a, b}) {
       const double t = t0 + fraction * duration;
       const SwingSample before = swing.evaluate(t);
-      const Eigen::Vector3d target(u(rng), u(rng), 0.3 * u(rng));
+      const double target_z = u(rng);
+      const double target_y = u(rng);
+      const double target_x = u(rng);
+      const Eigen::Vector3d target(target_x, target_y, 0.3 * target_z);
       const SwingStatus status = swing.retarget(target, t);
       if (t0 + duration - t < swing.parameters().min_replan_time) {
         EXPECT_EQ(status, SwingStatus::kTooLateToReplan);

@@ -67,10 +67,16 @@ TEST(TvrPlanner, VelocityReversesAtTheChosenTime) {
     TvrPlanner planner;
     ASSERT_EQ(planner.setParameters(p), TvrError::kNone);
     TvrInput in;
-    in.com_position = Eigen::Vector2d(pos(rng), pos(rng));
-    in.com_velocity = Eigen::Vector2d(vel(rng), vel(rng));
-    in.stance_foot = Eigen::Vector2d(pos(rng), pos(rng));
-    in.reference_position = Eigen::Vector2d(pos(rng), pos(rng));  // ignored with kappa = 0
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for the arguments of
+    // Eigen::Vector2d(x, y): y first.
+    in.com_position.y() = pos(rng);
+    in.com_position.x() = pos(rng);
+    in.com_velocity.y() = vel(rng);
+    in.com_velocity.x() = vel(rng);
+    in.stance_foot.y() = pos(rng);
+    in.stance_foot.x() = pos(rng);
+    in.reference_position.y() = pos(rng);  // ignored with kappa = 0
+    in.reference_position.x() = pos(rng);
     in.time_to_switch = 0.114;
     in.heading = heading(rng);
     in.com_height = kHeight;
@@ -108,9 +114,13 @@ TEST(TvrPlanner, FootstepsStayInTheActiveRegion) {
     int crossed = 0;
     for (int trial = 0; trial < 500; ++trial) {
       TvrInput in;
-      in.com_position = Eigen::Vector2d(pos(rng), pos(rng));
-      in.com_velocity = Eigen::Vector2d(vel(rng), vel(rng));
-      in.stance_foot = Eigen::Vector2d(pos(rng), pos(rng));
+      // One draw per statement, y first (GCC's former order, as above).
+      in.com_position.y() = pos(rng);
+      in.com_position.x() = pos(rng);
+      in.com_velocity.y() = vel(rng);
+      in.com_velocity.x() = vel(rng);
+      in.stance_foot.y() = pos(rng);
+      in.stance_foot.x() = pos(rng);
       in.swing_foot = trial % 2 == 0 ? Foot::kLeft : Foot::kRight;
       in.time_to_switch = 0.1;
       in.heading = 0.3 * pos(rng);
@@ -149,7 +159,10 @@ TEST(SteppingRegion, ClampIsAProjectionOntoTheRegion) {
     ASSERT_EQ(validate(p), RegionError::kNone);
     for (int i = 0; i < 2000; ++i) {
       const Foot foot = i % 2 == 0 ? Foot::kLeft : Foot::kRight;
-      Eigen::Vector2d offset(u(rng), u(rng));
+      // One draw per statement, y first (GCC's former order, as above).
+      const double offset_y = u(rng);
+      const double offset_x = u(rng);
+      Eigen::Vector2d offset(offset_x, offset_y);
       const bool inside = inSteppingRegion(p, foot, offset, 0.0);
       const Eigen::Vector2d original = offset;
       const bool moved = clampToSteppingRegion(p, foot, offset);
@@ -187,7 +200,10 @@ TEST(SteppingRegion, ExtendedClampIsTheNearestAdmissiblePoint) {
   const double slack = kStep * std::sqrt(0.5) + 1e-12;
   for (int i = 0; i < 200; ++i) {
     const Foot foot = i % 2 == 0 ? Foot::kLeft : Foot::kRight;
-    const Eigen::Vector2d planned(u(rng), u(rng));
+    // One draw per statement, y first (GCC's former order, as above).
+    const double planned_y = u(rng);
+    const double planned_x = u(rng);
+    const Eigen::Vector2d planned(planned_x, planned_y);
     Eigen::Vector2d clamped = planned;
     clampToSteppingRegion(p, foot, clamped);
     const double d_clamp = (clamped - planned).norm();
@@ -265,8 +281,13 @@ ClosedLoopResult runClosedLoop(const TvrParameters& p, const Eigen::Vector2d& co
     for (int i = 0; i < static_cast<int>(std::lround(step_time / dt)); ++i) {
       if (i == static_cast<int>(std::lround(plan_at / dt))) {
         TvrInput in;
-        in.com_position = s.position + Eigen::Vector2d(measure_x(rng), measure_x(rng));
-        in.com_velocity = s.velocity + Eigen::Vector2d(measure_v(rng), measure_v(rng));
+        // One draw per statement, y first (GCC's former order, as above).
+        const double error_y = measure_x(rng);
+        const double error_x = measure_x(rng);
+        in.com_position = s.position + Eigen::Vector2d(error_x, error_y);
+        const double error_vy = measure_v(rng);
+        const double error_vx = measure_v(rng);
+        in.com_velocity = s.velocity + Eigen::Vector2d(error_vx, error_vy);
         in.com_height = kHeight;
         in.stance_foot = stance;
         in.swing_foot = swing_foot;
@@ -279,7 +300,9 @@ ClosedLoopResult runClosedLoop(const TvrParameters& p, const Eigen::Vector2d& co
         planned = out.steps[0].position;
       }
       s = integrateLip(s, stance, omega, dt, 1);
-      s.velocity += std::sqrt(dt) * Eigen::Vector2d(plant(rng), plant(rng));
+      const double disturbance_y = plant(rng);
+      const double disturbance_x = plant(rng);
+      s.velocity += std::sqrt(dt) * Eigen::Vector2d(disturbance_x, disturbance_y);
       reference += ramp * command * dt;
       time += dt;
       result.max_speed = std::max(result.max_speed, s.velocity.norm());

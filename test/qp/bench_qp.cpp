@@ -40,7 +40,11 @@ const std::vector<MpcProblem>& mpcSequence(bool walking) {
     const MpcShape mpc;
     std::mt19937_64 rng(99);
     Eigen::VectorXd s = MpcShape::pushedState(rng, 1.5);
-    const Eigen::VectorXd drift = MpcShape::pushedState(rng, 1.0) - MpcShape::pushedState(rng, 0.0);
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for the operands of the
+    // difference: the right one first.
+    const Eigen::VectorXd unpushed = MpcShape::pushedState(rng, 0.0);
+    const Eigen::VectorXd pushed = MpcShape::pushedState(rng, 1.0);
+    const Eigen::VectorXd drift = pushed - unpushed;
     seq.resize(100);
     for (std::size_t t = 0; t < seq.size(); ++t) {
       s += 0.004 * drift;

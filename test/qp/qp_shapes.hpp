@@ -65,7 +65,12 @@ void makeWbicProblem(int contacts, std::mt19937_64& rng, Problem& p) {
   for (int i = 0; i < 6; ++i) p.H(i, i) = 2.0 * 1.0;
   for (int i = 6; i < n; ++i) p.H(i, i) = 2.0 * 0.005;
   // Composite inertia of the floating base about the base origin.
-  const Eigen::Vector3d com(0.01 * normal(rng), 0.01 * normal(rng), -0.10 + 0.01 * normal(rng));
+  // One draw per statement (test/lint/check_random_draws.sh), here and below in GCC's former order for a
+  // constructor's arguments: last first.
+  const double com_z = normal(rng);
+  const double com_y = normal(rng);
+  const double com_x = normal(rng);
+  const Eigen::Vector3d com(0.01 * com_x, 0.01 * com_y, -0.10 + 0.01 * com_z);
   Eigen::Matrix3d inertia = Eigen::Vector3d(0.06, 0.06, 0.02).asDiagonal();
   inertia += 0.005 * Eigen::Matrix3d::Identity() * unit(rng);
   Eigen::Matrix<double, 6, 6> M;  // rows/cols: angular, linear (spatial order)
@@ -84,13 +89,18 @@ void makeWbicProblem(int contacts, std::mt19937_64& rng, Problem& p) {
   Eigen::Matrix<double, 6, 1> rhs = -(M * acc + bias);
   for (int c = 0; c < contacts; ++c) {
     const double side = (c == 0) ? 1.0 : -1.0;
-    const Eigen::Vector3d foot(0.03 * normal(rng), side * (0.12 + 0.02 * normal(rng)), -0.45 + 0.02 * normal(rng));
+    const double foot_z = normal(rng);
+    const double foot_y = normal(rng);
+    const double foot_x = normal(rng);
+    const Eigen::Vector3d foot(0.03 * foot_x, side * (0.12 + 0.02 * foot_y), -0.45 + 0.02 * foot_z);
     Eigen::Matrix<double, 6, 3> jt;  // force -> spatial wrench on the base
     jt.topRows<3>() = skew(foot);
     jt.bottomRows<3>() = Eigen::Matrix3d::Identity();
     p.A_eq.block(0, 6 + 3 * c, 6, 3) = -jt;
     const double fz = kPatMass * kGravity / contacts * (0.6 + 0.8 * unit(rng));
-    const Eigen::Vector3d f_mpc(0.6 * fz * normal(rng), 0.6 * fz * normal(rng), fz);
+    const double f_mpc_y = normal(rng);
+    const double f_mpc_x = normal(rng);
+    const Eigen::Vector3d f_mpc(0.6 * fz * f_mpc_x, 0.6 * fz * f_mpc_y, fz);
     rhs += jt * f_mpc;
     addContactConstraints(p, 6 * c, 6 + 3 * c, f_mpc, 1.0, 120.0);
   }
@@ -202,10 +212,15 @@ class MpcShape {
   static Eigen::VectorXd pushedState(std::mt19937_64& rng, double push = 1.0) {
     std::normal_distribution<double> normal(0.0, 1.0);
     Eigen::VectorXd s = Eigen::VectorXd::Zero(kStates);
-    s.segment(0, 3) = 0.1 * push * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for the arguments of
+    // Eigen::Vector3d(x, y, z): z first.
+    for (int i = 2; i >= 0; --i) s(i) = 0.1 * push * normal(rng);
     s(5) = 0.45 + 0.03 * push * normal(rng);
-    s.segment(6, 3) = 1.0 * push * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
-    s.segment(9, 3) = 0.8 * push * Eigen::Vector3d(normal(rng), normal(rng), 0.3 * normal(rng));
+    for (int i = 8; i >= 6; --i) s(i) = 1.0 * push * normal(rng);
+    const double velocity_z = normal(rng);
+    const double velocity_y = normal(rng);
+    const double velocity_x = normal(rng);
+    s.segment(9, 3) = 0.8 * push * Eigen::Vector3d(velocity_x, velocity_y, 0.3 * velocity_z);
     s(12) = -kGravity;
     return s;
   }

@@ -217,14 +217,20 @@ void randomProblem(const ProblemSpec& spec, std::mt19937_64& rng, Problem& p) {
   for (int e = 0; e < me; ++e) {
     Eigen::VectorXd a = randomVector(n, 1.0, rng);
     if (spec.kind == ProblemKind::kRedundantEquality && e >= 1 && unit(rng) < 0.5) {
-      a = unit(rng) * p.A_eq.row(0).head(n).transpose() - 2.0 * unit(rng) * p.A_eq.row(e - 1).head(n).transpose();
+      // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for the operands of the
+      // difference (right first).
+      const double scale_previous = unit(rng);
+      const double scale_first = unit(rng);
+      a = scale_first * p.A_eq.row(0).head(n).transpose() -
+          2.0 * scale_previous * p.A_eq.row(e - 1).head(n).transpose();
     }
     p.A_eq.row(e).head(n) = a.transpose();
     p.b_eq(e) = a.dot(x_ref);
   }
   for (int i = 0; i < mi; ++i) {
     Eigen::VectorXd a = randomVector(n, 1.0, rng);
-    double slack = unit(rng) < 0.35 ? 0.0 : unit(rng);
+    double slack = 0.0;  // active at x_ref with probability 0.35
+    if (unit(rng) >= 0.35) slack = unit(rng);
     if (spec.kind == ProblemKind::kDegenerate && i >= 2) {
       const double c = unit(rng);
       const int j = static_cast<int>(unit(rng) * i) % i;

@@ -19,7 +19,11 @@ TEST(qpEdge, InfeasibleProblemsAreReported) {
   std::uniform_int_distribution<int> dim_n(1, 12), dim_me(0, 4), dim_mi(2, 24);
   for (int trial = 0; trial < 500; ++trial) {
     const int n = dim_n(rng);
-    randomInfeasibleProblem(n, std::min(dim_me(rng), n - 1), dim_mi(rng), rng, *f.problem);
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for a call's arguments:
+    // the inequality count (the later argument) first.
+    const int m_in = dim_mi(rng);
+    const int m_eq = std::min(dim_me(rng), n - 1);
+    randomInfeasibleProblem(n, m_eq, m_in, rng, *f.problem);
     EXPECT_EQ(f.solver->solve(*f.problem, f.x), QpStatus::kInfeasible) << "seed " << kSeed + 4 << " trial " << trial;
     EXPECT_TRUE(f.x.allFinite());
   }

@@ -67,7 +67,11 @@ TEST(qpShapes, WarmStartMatchesColdWithFewerIterations) {
   const MpcShape mpc;
   std::mt19937_64 rng(kSeed + 2);
   Eigen::VectorXd s = MpcShape::pushedState(rng, 1.5);
-  Eigen::VectorXd velocity_drift = MpcShape::pushedState(rng, 1.0) - MpcShape::pushedState(rng, 0.0);
+  // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for the operands of the
+  // difference: the right one first.
+  const Eigen::VectorXd unpushed = MpcShape::pushedState(rng, 0.0);
+  const Eigen::VectorXd pushed = MpcShape::pushedState(rng, 1.0);
+  Eigen::VectorXd velocity_drift = pushed - unpushed;
   int cold_iterations = 0;
   int warm_iterations = 0;
   int warm_additions = 0;
@@ -144,7 +148,10 @@ TEST(qpShapes, HotStartWithReusedFactorMatchesCold) {
   const MpcShape mpc;
   std::mt19937_64 rng(kSeed + 7);
   Eigen::VectorXd s = MpcShape::pushedState(rng, 1.5);
-  const Eigen::VectorXd drift = MpcShape::pushedState(rng, 1.0) - MpcShape::pushedState(rng, 0.0);
+  // One draw per statement, the right operand first (GCC's former order, as above).
+  const Eigen::VectorXd unpushed = MpcShape::pushedState(rng, 0.0);
+  const Eigen::VectorXd pushed = MpcShape::pushedState(rng, 1.0);
+  const Eigen::VectorXd drift = pushed - unpushed;
   mpc.build(s, MpcShape::standing(), *hot.problem);
   ASSERT_EQ(hot.solver->factorizeHessian(*hot.problem), QpStatus::kOptimal);
   int reused = 0;

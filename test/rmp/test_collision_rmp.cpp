@@ -28,7 +28,8 @@ TEST(CollisionRmp, MatchesThePaperFormulasOnRandomStates) {
   std::uniform_real_distribution<double> xs(0.0, 0.15), xds(-2.0, 2.0);
   CollisionRmpParams p;
   for (int i = 0; i < 2000; ++i) {
-    const double x = xs(rng), xd = xds(rng);
+    const double x = xs(rng);
+    const double xd = xds(rng);
     const auto v = evaluateCollisionRmp(x, xd, p);
     ASSERT_NEAR(v.accel, paperAccel(x, xd, p), 1e-12 * (1.0 + std::abs(v.accel))) << "seed " << seed << " " << i;
     ASSERT_NEAR(v.metric, paperMetric(x, xd, p), 1e-12 * (1.0 + v.metric));

@@ -118,7 +118,8 @@ TEST(AttractorRmp, PolicyIsPdWithFeedForwardAndMetricIsOperationalSpaceInertia) 
   ref.x = randomMatrix<3, 1>(rng);
   ref.xd = randomMatrix<3, 1>(rng);
   ref.xdd = randomMatrix<3, 1>(rng);
-  const Eigen::Vector3d x = randomMatrix<3, 1>(rng), xd = randomMatrix<3, 1>(rng);
+  const Eigen::Vector3d x = randomMatrix<3, 1>(rng);
+  const Eigen::Vector3d xd = randomMatrix<3, 1>(rng);
   NaturalRmp<3> rmp;
   Eigen::Vector3d a;
   EXPECT_EQ(evaluateAttractorRmp(x, xd, ref, params, J, A_inv, rmp, a), 3);

@@ -25,8 +25,14 @@ Frame healthy(int k, std::mt19937_64& rng) {
   f.imu.valid = true;
   f.imu.timestamp_ns = f.timestamp_ns - 2'000'000;
   f.imu.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.01 + noise(rng), Eigen::Vector3d::UnitX()));
-  f.imu.angular_velocity = Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-  f.imu.linear_acceleration = Eigen::Vector3d(noise(rng), noise(rng), 9.81 + noise(rng));
+  // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for the arguments of
+  // Eigen::Vector3d(x, y, z): z first.
+  f.imu.angular_velocity.z() = noise(rng);
+  f.imu.angular_velocity.y() = noise(rng);
+  f.imu.angular_velocity.x() = noise(rng);
+  f.imu.linear_acceleration.z() = 9.81 + noise(rng);
+  f.imu.linear_acceleration.y() = noise(rng);
+  f.imu.linear_acceleration.x() = noise(rng);
   f.mocap.valid = true;
   f.mocap.position = Eigen::Vector3d(0.0, 0.0, 0.45);
   for (int j = 0; j < kJoints; ++j) f.joint_position[j] = 0.1 * j + noise(rng);

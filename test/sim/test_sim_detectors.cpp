@@ -16,10 +16,19 @@ TEST(SegmentDistance, MatchesDenseSampling) {
   const std::uint64_t seed = 21;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  auto rv = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)); };
+  // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for a constructor's
+  // arguments: last first.
+  auto rv = [&] {
+    const double z = u(rng);
+    const double y = u(rng);
+    const double x = u(rng);
+    return Eigen::Vector3d(x, y, z);
+  };
   for (int trial = 0; trial < 200; ++trial) {
-    const Eigen::Vector3d p0 = rv(), p1 = trial % 7 == 0 ? p0 : rv();
-    Eigen::Vector3d q0 = rv(), q1 = rv();
+    const Eigen::Vector3d p0 = rv();
+    const Eigen::Vector3d p1 = trial % 7 == 0 ? p0 : rv();
+    Eigen::Vector3d q0 = rv();
+    Eigen::Vector3d q1 = rv();
     if (trial % 5 == 0) q1 = q0 + (p1 - p0) * 0.7;  // parallel
     const auto c = closestPointsOfSegments(p0, p1, q0, q1);
     double best = 1e9;

@@ -33,9 +33,17 @@ struct Sample {
 Sample randomSample(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Sample s;
-  Eigen::Quaterniond r(u(rng), u(rng), u(rng), u(rng));
+  // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for a constructor's
+  // arguments: last first.
+  const double rz = u(rng);
+  const double ry = u(rng);
+  const double rx = u(rng);
+  const double rw = u(rng);
+  Eigen::Quaterniond r(rw, rx, ry, rz);
   r.normalize();
-  s.q.head<3>() = Eigen::Vector3d(u(rng), u(rng), 1.0 + u(rng));
+  s.q[2] = 1.0 + u(rng);
+  s.q[1] = u(rng);
+  s.q[0] = u(rng);
   s.q.segment<4>(3) = r.coeffs();
   for (int j = 0; j < 6; ++j) {
     const auto& b = Pat::kDescription.bodies[j + 1];

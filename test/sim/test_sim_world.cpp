@@ -21,12 +21,25 @@ using World = decltype(makeWorld(test::kTestBiped, WorldSettings{}));
 World::ConfigVector randomConfiguration(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   World::ConfigVector q;
-  q.head<3>() = Eigen::Vector3d(u(rng), u(rng), 0.5 + 0.2 * u(rng));
-  Eigen::Quaterniond r(u(rng), u(rng), u(rng), u(rng));
+  // One draw per statement (test/lint/check_random_draws.sh): in GCC's former order for a constructor's arguments
+  // (last first), in the comma initialiser's order for the joints (left to right).
+  q[2] = 0.5 + 0.2 * u(rng);
+  q[1] = u(rng);
+  q[0] = u(rng);
+  const double rz = u(rng);
+  const double ry = u(rng);
+  const double rx = u(rng);
+  const double rw = u(rng);
+  Eigen::Quaterniond r(rw, rx, ry, rz);
   r.normalize();
   q.segment<4>(3) = r.coeffs();
   // Inside the test robot's limits: abduction, hip, knee per leg.
-  q.tail<6>() << 0.5 * u(rng), 0.8 * u(rng), 1.2 + 0.8 * u(rng), 0.5 * u(rng), 0.8 * u(rng), 1.2 + 0.8 * u(rng);
+  auto joints = q.tail<6>();
+  for (int leg = 0; leg < 2; ++leg) {
+    joints[3 * leg] = 0.5 * u(rng);
+    joints[3 * leg + 1] = 0.8 * u(rng);
+    joints[3 * leg + 2] = 1.2 + 0.8 * u(rng);
+  }
   return q;
 }
 

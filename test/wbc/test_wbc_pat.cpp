@@ -84,8 +84,10 @@ TEST_P(PatWbc, HigherPriorityTasksAreUnaffectedByTheRmps) {
   for (int k = 0; k < 20; ++k) {
     // Arbitrary swing references, collision RMP parameters and pair counts.
     Wbc::Command c2 = cmd;
-    c2.swing_foot[1].position += 0.1 * Eigen::Vector3d(n(rng), n(rng), n(rng));
-    c2.swing_foot[1].acceleration = 20.0 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    // One draw per statement (test/lint/check_random_draws.sh), in GCC's former order for the arguments of
+    // Eigen::Vector3d(x, y, z): z first.
+    for (int i = 2; i >= 0; --i) c2.swing_foot[1].position[i] += 0.1 * n(rng);
+    for (int i = 2; i >= 0; --i) c2.swing_foot[1].acceleration[i] = 20.0 * n(rng);
     c2.num_collision_pairs = k % (kPairs + 1);
     // right shank / right thigh against left shank / left thigh
     c2.collision_pairs = {{{3, 1}, {3, 0}, {2, 1}, {2, 0}}};

@@ -11,11 +11,13 @@
 #     condition is sequenced before the body).
 #  3. engines: the names declared with a standard random engine type (std::mt19937_64 rng, std::mt19937& gen,
 #     a member engine_; aliases by using/typedef; template parameters named like Rng/URBG/Engine/Generator).
+#     A parameter or local is an engine in its body only; a member or namespace-scope engine everywhere.
 #  4. drawers: lambdas and functions that draw from an engine declared outside their own body (e.g. a lambda
 #     capturing rng, GaussianNoise::next drawing from its member engine), and lambdas that call a drawer defined
-#     outside them, to a fixed point. Those defined in a header count in every file, those in a .cpp in that
-#     file only. A function with an engine parameter is not a drawer: its calls pass the engine and count as
-#     draws by that.
+#     outside them, to a fixed point. A lambda counts in the block it is defined in, a function in its file, and
+#     in every file if that is a header. A function with an engine parameter is not a drawer: its calls pass the
+#     engine and count as draws by that. Not followed: a function that draws only by calling another function
+#     (ImuEmulator::reset calling GaussianNoise::next; else every method named reset would be a drawer).
 #  5. count, per statement: engine passed as an argument (u(rng), randomVector(rng, 1.0), std::shuffle(b, e, g)),
 #     engine called (engine_()), drawer called (rv(), noise_.next(0.1)).
 

@@ -84,6 +84,7 @@ add_subdirectory(codegen)
 add_subdirectory(firmware)
 add_subdirectory(hal)
 add_subdirectory(sim_host)
+add_subdirectory(tools/pat_log)
 add_subdirectory(tools/replay)
 
 if(RMPWBC_BUILD_TESTS OR RMPWBC_BUILD_BENCHMARKS)

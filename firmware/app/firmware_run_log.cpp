@@ -20,7 +20,9 @@ Json vec3s(const std::array<std::array<double, 3>, 2>& v) { return Json::array({
 
 }  // namespace
 
-std::string FirmwareRunLog::open(const std::string& path) {
+std::string FirmwareRunLog::open(const std::string& path, log::McapWriterOptions options) {
+  options.sync_chunks = true;
+  writer_.setOptions(options);
   if (std::string e = writer_.open(path, "", "rmpwbc pat-firmware"); !e.empty()) return e;
   auto channel = [&](const log::schemas::NamedSchema& s, const char* topic) {
     return writer_.addChannel(writer_.addSchema(s.name, "jsonschema", s.json), topic, "json");
@@ -37,7 +39,12 @@ std::string FirmwareRunLog::open(const std::string& path) {
 }
 
 void FirmwareRunLog::record(const TickLogRecord& r) {
+  // After a failed write the writer only counts what it cannot write: skip the encoding too.
   if (!writer_.isOpen()) return;
+  if (!writer_.error().empty()) {
+    writer_.countLost(kChannels);
+    return;
+  }
   const std::int64_t t = r.time_ns;
   const auto ut = static_cast<std::uint64_t>(t < 0 ? 0 : t);
   const auto& desc = Pat::kDescription;

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -54,7 +55,11 @@ std::string NonRealtimeService::open() {
   const std::string& lp = config_.log_path;
   if (lp.size() > 5 && lp.compare(lp.size() - 5, 5, ".mcap") == 0) {
     mcap_ = std::make_unique<FirmwareRunLog>();
-    if (const std::string e = mcap_->open(lp); !e.empty()) return "log " + e;
+    log::McapWriterOptions options;
+    options.chunk_bytes = static_cast<std::uint64_t>(config_.log_chunk_bytes);
+    options.chunk_duration_ns = static_cast<std::uint64_t>(std::llround(config_.log_chunk_seconds * 1e9));
+    options.compression = *log::mcap::parseCompressionOption(config_.log_compression);  // validated by the config
+    if (const std::string e = mcap_->open(lp, options); !e.empty()) return "log " + e;
   } else if (config_.log_path != "none") {
     log_ = std::fopen(config_.log_path.c_str(), "w");
     if (log_ == nullptr) return "log " + config_.log_path + ": " + std::strerror(errno);
@@ -175,7 +180,15 @@ void NonRealtimeService::drainRecords() {
     have_latest_ = true;
     if ((log_ != nullptr || mcap_ != nullptr) && r.tick % static_cast<std::uint64_t>(config_.log_every_ticks) == 0) {
       if (log_ != nullptr) writeLogLine(r);
-      if (mcap_ != nullptr) mcap_->record(r);
+      if (mcap_ != nullptr) {
+        const bool was_failing = !mcap_->writer().error().empty();
+        mcap_->record(r);
+        // Once, when a write fails (full disk, I/O error): the log stops, the robot does not; `pat-ctl status`
+        // shows the error and the messages lost since.
+        if (!was_failing && !mcap_->writer().error().empty()) {
+          std::fprintf(stderr, "pat-firmware: log stopped: %s; the control loop goes on\n", mcap_->writer().error().c_str());
+        }
+      }
       ++counters_.log_lines;
     }
   }
@@ -226,6 +239,12 @@ std::string NonRealtimeService::statusText() {
     << safety::toString(static_cast<safety::FaultReason>(r.safety_reason)) << ")\n";
   s << "mpc_requests: " << r.mpc_sequence << " (late " << r.mpc_late_results << ")\n";
   s << "log_records: " << counters_.records << " (dropped " << records_.dropped() << ")\n";
+  if (mcap_ != nullptr) {
+    const log::McapWriter& w = mcap_->writer();
+    s << "log_file: " << (w.error().empty() ? "writing" : "stopped") << " (messages " << w.messageCount()
+      << ", chunks " << w.chunkCount() << ", bytes " << w.bytesWritten() << ", lost " << w.lostMessages() << ")\n";
+    if (!w.error().empty()) s << "log_error: " << w.error() << "\n";
+  }
   s << extra;
   return s.str();
 }

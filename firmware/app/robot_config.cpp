@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 
 #include "firmware/config/config_file.hpp"
+#include "firmware/log/mcap_writer.hpp"
 #include "hal/imu/mip_imu_parser.hpp"
 #include "hal/imu/serial_imu_port.hpp"
 
@@ -158,6 +159,11 @@ RobotConfig parseRobotConfig(const std::string& text, const std::string& origin)
 
   c.log_path = r.text("log.path", "a file path, or none");
   c.log_every_ticks = r.integer("log.every_ticks", 1, 500);
+  // The MCAP writer's bounds (firmware/log/mcap_writer.hpp says why): 4 KiB .. 64 MiB, 10 ms .. 1 s.
+  c.log_chunk_bytes = r.integer("log.chunk_bytes", static_cast<int>(log::kMinChunkBytes),
+                                static_cast<int>(log::kMaxChunkBytes));
+  c.log_chunk_seconds = r.number("log.chunk_seconds", log::kMinChunkSeconds, log::kMaxChunkSeconds);
+  c.log_compression = r.choice("log.compression", {"none", "zstd"});
   c.operator_socket = r.text("operator.socket", "an absolute socket path");
   if (c.operator_socket.empty() || c.operator_socket[0] != '/' || c.operator_socket.size() > 107) {
     throw ConfigError(origin + ": operator.socket: needs an absolute path of at most 107 characters");

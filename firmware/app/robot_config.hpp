@@ -79,8 +79,13 @@ struct RobotConfig {
   double damping_duration = 1.0;           // s
 
   // [log]
-  std::string log_path;                    // one CSV line per tick; "none" for no log
+  std::string log_path;                    // ending in .mcap: MCAP; "none": no log; else one CSV line per tick
   int log_every_ticks = 1;
+  // MCAP only: a chunk closes at this many bytes of uncompressed records or this much robot time, whichever comes
+  // first (a power loss or a full disk loses at most the open chunk), and is compressed with log_compression.
+  int log_chunk_bytes = 1 << 20;
+  double log_chunk_seconds = 0.5;
+  std::string log_compression = "zstd";    // none | zstd
 
   // [operator]
   std::string operator_socket;             // UNIX datagram socket pat-ctl talks to

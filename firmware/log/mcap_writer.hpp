@@ -1,32 +1,74 @@
-// Writes an MCAP file (https://mcap.dev/spec, version 0) without chunks: magic, Header, then Schema, Channel and
-// Message records in the data section as they come, Data End (with the data section's CRC-32), a summary section
-// (every Schema and Channel again, one Statistics record with the message counts per channel and the time range),
-// Summary Offset records pointing at each summary group, the Footer (with the summary's CRC-32) and the closing
-// magic. Readers that stream (Foxglove, @mcap/core's McapStreamReader) read it front to back; readers that seek
-// find the schemas, channels and counts in the summary.
+// Writes a chunked, indexed MCAP file (https://mcap.dev/spec, version 0) that Foxglove can seek in:
 //
-// Not for the control tick: it allocates, buffers and writes a file. Errors: open() returns a sentence; after an
-// I/O error every later call is ignored and close() returns the error.
+//   magic, Header,
+//   Schema and Channel records as they are added (outside chunks, so that a damaged chunk loses no definition),
+//   Chunk (Message records, compressed with zstd by default), then one Message Index per channel in that chunk,
+//   ... more chunks ...,
+//   Data End (CRC-32 of the data section),
+//   summary: every Schema, every Channel, one Chunk Index per chunk, one Statistics record,
+//   one Summary Offset per summary group, Footer (CRC-32 of the summary), magic.
+//
+// A chunk is closed (compressed, written, flushed to the operating system) when its uncompressed records reach
+// chunk_bytes, and before a message whose log time is chunk_duration_ns or more after the chunk's first one. A
+// file cut at any byte (killed process, power loss with sync_chunks, full disk) therefore holds every chunk
+// closed before the cut intact, and a streaming reader reads them; `pat-log recover` turns such a file into a
+// complete indexed one (firmware/log/mcap_recovery.hpp).
+//
+// Memory: one chunk of records (chunk_bytes plus the last message), its compressed copy, the open chunk's message
+// index entries (16 bytes per message), and one Chunk Index entry per closed chunk kept until close() writes the
+// summary (about 220 bytes for a 9-channel log, so 1 MiB chunks of pat-sim's log, about 12,000 an hour of
+// simulated time, keep about 2.6 MB).
+//
+// Not for the control tick: it allocates, compresses and writes a file. Errors: open() returns a sentence. A
+// failed write (e.g. ENOSPC) stops the log: error() says why, the messages of the chunk being written and every
+// later one are counted in lostMessages(), nothing more is written, close() returns the error.
 #pragma once
 
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
+#include "firmware/log/mcap_compression.hpp"
+
 namespace rmpwbc::log {
+
+struct McapWriterOptions {
+  std::uint64_t chunk_bytes = 1u << 20;            // uncompressed records per chunk (1 MiB)
+  std::uint64_t chunk_duration_ns = 500'000'000;   // log time per chunk (0.5 s)
+  mcap::Compression compression = mcap::Compression::kZstd;
+  int zstd_level = mcap::kDefaultZstdLevel;
+  // fdatasync after every chunk: what reached the writer survives a power loss, not only a killed process.
+  bool sync_chunks = false;
+};
+// The ranges the configuration files and command lines accept: a chunk of at least 4 KiB (smaller ones cost more
+// index than they save in seeking), at most 64 MiB (the writer's memory); at least 10 ms, at most 1 s of log
+// time (a cut file loses at most that much of the log).
+inline constexpr std::uint64_t kMinChunkBytes = 4096, kMaxChunkBytes = 64u << 20;
+inline constexpr double kMinChunkSeconds = 0.01, kMaxChunkSeconds = 1.0;
 
 class McapWriter {
  public:
   McapWriter() = default;
+  explicit McapWriter(const McapWriterOptions& options) : options_(options) {}
   ~McapWriter();
   McapWriter(const McapWriter&) = delete;
   McapWriter& operator=(const McapWriter&) = delete;
 
+  // Takes effect at the next open().
+  void setOptions(const McapWriterOptions& options) { options_ = options; }
+  [[nodiscard]] const McapWriterOptions& options() const { return options_; }
+
   // Creates (truncates) `path` and writes the magic and the Header record. Returns an error sentence, or empty.
   std::string open(const std::string& path, std::string_view profile = "", std::string_view library = "rmpwbc");
+  // The same on a stream the caller opened (the writer closes it); `name` is used in error sentences. For tests
+  // that inject write faults (fopencookie).
+  std::string openStream(std::FILE* file, const std::string& name, std::string_view profile = "",
+                         std::string_view library = "rmpwbc");
   [[nodiscard]] bool isOpen() const { return file_ != nullptr; }
 
   // A schema (e.g. name "foxglove.FrameTransforms", encoding "jsonschema", data = the JSON Schema text). Ids start
@@ -35,53 +77,83 @@ class McapWriter {
   // A channel on `topic` whose messages use `schema_id` (0: none) and `message_encoding` (e.g. "json").
   std::uint16_t addChannel(std::uint16_t schema_id, std::string_view topic, std::string_view message_encoding,
                            const std::map<std::string, std::string>& metadata = {});
+  // The same with the id given (a recovered file keeps its ids). Returns an error sentence (id 0, or taken), or
+  // empty.
+  std::string defineSchema(std::uint16_t id, std::string_view name, std::string_view encoding, std::string_view data);
+  std::string defineChannel(std::uint16_t id, std::uint16_t schema_id, std::string_view topic,
+                            std::string_view message_encoding, const std::map<std::string, std::string>& metadata);
+
   // One message; times in ns (log time: when it was recorded; publish time: when it was produced). The channel
-  // must exist (else the message is refused and counted in refusedMessages()).
+  // must exist (else the message is refused and counted in refusedMessages()). Sequence numbers count up per
+  // channel from 0; writeMessageWithSequence keeps a given one.
   void writeMessage(std::uint16_t channel_id, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
                     std::string_view data);
+  void writeMessageWithSequence(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
+                                std::uint64_t publish_time_ns, std::string_view data);
 
-  // Writes Data End, the summary and the footer, closes the file. Returns an error sentence, or empty.
+  // Messages a caller dropped without encoding them because error() is set, counted as lost.
+  void countLost(std::uint64_t messages) { lost_ += messages; }
+  // Closes the open chunk now (it holds messages that should reach the file before a pause). Returns error().
+  std::string flush();
+  // Closes the open chunk, writes Data End, the summary and the footer, closes the file. Returns an error
+  // sentence, or empty.
   std::string close();
 
-  [[nodiscard]] std::uint64_t messageCount() const { return message_count_; }
+  // Messages in the file or in the open chunk; refused: no such channel; lost: not in the file because of error().
+  [[nodiscard]] std::uint64_t messageCount() const { return written_messages_ + chunk_messages_; }
   [[nodiscard]] std::uint64_t refusedMessages() const { return refused_; }
+  [[nodiscard]] std::uint64_t lostMessages() const { return lost_; }
+  [[nodiscard]] std::uint64_t chunkCount() const { return chunk_indexes_.size(); }
+  [[nodiscard]] std::uint64_t bytesWritten() const { return offset_; }
+  [[nodiscard]] std::uint64_t uncompressedChunkBytes() const { return uncompressed_bytes_; }
+  [[nodiscard]] std::uint64_t compressedChunkBytes() const { return compressed_bytes_; }
+  // Empty while every write succeeded.
+  [[nodiscard]] const std::string& error() const { return error_; }
 
  private:
   struct Schema {
-    std::uint16_t id;
+    std::uint16_t id = 0;
     std::string name, encoding, data;
   };
   struct Channel {
-    std::uint16_t id, schema_id;
+    std::uint16_t id = 0, schema_id = 0;
     std::string topic, encoding;
     std::map<std::string, std::string> metadata;
-    std::uint64_t messages = 0;
+    std::uint64_t messages = 0;  // in closed chunks
     std::uint32_t next_sequence = 0;
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> chunk_entries;  // (log time, offset) in the open chunk
+  };
+  struct ChunkIndexEntry {
+    std::uint64_t start_time, end_time, offset, length, message_index_length, compressed_size, uncompressed_size;
+    std::vector<std::pair<std::uint16_t, std::uint64_t>> message_index_offsets;
   };
 
-  // Record encoding into scratch_ (opcode, u64 length, fields, little-endian), then out to the file.
-  void beginRecord(std::uint8_t opcode);
-  void putU8(std::uint8_t v) { scratch_.push_back(static_cast<char>(v)); }
-  void putU16(std::uint16_t v);
-  void putU32(std::uint32_t v);
-  void putU64(std::uint64_t v);
-  void putString(std::string_view s);  // u32 length + bytes (also MCAP's length-prefixed "bytes")
-  void putRaw(std::string_view s) { scratch_.append(s.data(), s.size()); }
-  void endRecord();  // patches the length and writes the record
-  void putSchemaRecord(const Schema& s);
-  void putChannelRecord(const Channel& c);
+  std::string start(std::FILE* file, const std::string& name, std::string_view profile, std::string_view library);
+  void closeChunk();
+  void appendMessage(Channel& c, std::uint32_t sequence, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
+                     std::string_view data);
+  void writeSchemaRecord(const Schema& s);
+  void writeChannelRecord(const Channel& c);
+  void writeSummary();
   void writeBytes(const void* data, std::size_t size);
+  void writeScratch() { writeBytes(scratch_.data(), scratch_.size()); }
+  void fail(const std::string& what);
 
+  McapWriterOptions options_;
   std::FILE* file_ = nullptr;
   std::string path_;
   std::string error_;
-  std::string scratch_;
-  std::uint64_t offset_ = 0;      // bytes written so far
-  std::uint32_t crc_state_ = 0;   // running CRC over the data section or the summary (whichever is being written)
-  std::vector<Schema> schemas_;
-  std::vector<Channel> channels_;
-  std::uint64_t message_count_ = 0, refused_ = 0;
-  std::uint64_t first_time_ = 0, last_time_ = 0;
+  std::string scratch_;        // records outside chunks, encoded before they are written
+  std::string chunk_records_;  // the open chunk's records, uncompressed
+  std::unique_ptr<mcap::ChunkCompressor> compressor_;
+  std::uint64_t offset_ = 0;     // bytes written so far
+  std::uint32_t crc_state_ = 0;  // running CRC over the data section or the summary (whichever is being written)
+  std::vector<Schema> schemas_;    // by id - 1; id 0 = unused slot
+  std::vector<Channel> channels_;  // by id - 1; id 0 = unused slot
+  std::vector<ChunkIndexEntry> chunk_indexes_;
+  std::uint64_t chunk_start_time_ = 0, chunk_end_time_ = 0, chunk_messages_ = 0;
+  std::uint64_t written_messages_ = 0, refused_ = 0, lost_ = 0;
+  std::uint64_t uncompressed_bytes_ = 0, compressed_bytes_ = 0;
 };
 
 }  // namespace rmpwbc::log

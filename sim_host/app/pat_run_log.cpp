@@ -240,7 +240,10 @@ void PatRunLog::writeScene(const PatRunFrame& f) {
 }
 
 void PatRunLog::close() {
-  if (const std::string e = writer_->close(); !e.empty()) throw std::runtime_error(e);
+  if (const std::string e = writer_->close(); !e.empty()) {
+    throw std::runtime_error(e + "; " + std::to_string(writer_->lostMessages()) + " messages lost, " +
+                             std::to_string(writer_->messageCount()) + " in the file (pat-log recover reads them)");
+  }
 }
 
 }  // namespace rmpwbc::sim

@@ -1,6 +1,11 @@
-# Run logs: the MCAP writer (byte layout, CRC) here; every MCAP file the suite writes is read back by the
-# independent reader @mcap/core under node (test_mcap_files_read_back, tools/replay/check_mcap.mjs).
-rmpwbc_add_test(test_mcap_writer SOURCES test_mcap_writer.cpp LIBS rmpwbc::log LABELS log)
+# Run logs: the MCAP writer (byte layout against an independent reading of the specification, CRC, chunking, a
+# full disk) and the recovery of cut and damaged files here; every MCAP file the suite writes is read back by the
+# independent reader @mcap/core under node (test_mcap_read_back, test_mcap_recover; tools/replay/check_mcap.mjs).
+find_package(zstd CONFIG REQUIRED)
+rmpwbc_add_test(test_mcap_writer SOURCES test_mcap_writer.cpp mcap_layout_check.cpp
+                LIBS rmpwbc::log zstd::libzstd_shared LABELS log)
+rmpwbc_add_test(test_mcap_recovery SOURCES test_mcap_recovery.cpp mcap_layout_check.cpp
+                LIBS rmpwbc::log zstd::libzstd_shared LABELS log)
 rmpwbc_add_test(test_log_messages SOURCES test_log_messages.cpp LIBS rmpwbc::log LABELS log)
 add_test(NAME test_mcap_read_back COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_read_back.sh ${PROJECT_BINARY_DIR}
          ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,11 @@
 // Reads an MCAP file with the independent reader @mcap/core and checks it:
-//   - the stream reader (every record, CRCs on) and the indexed reader (summary, summary CRC) both accept it;
+//   - the stream reader (every record, CRCs on, zstd chunks through fzstd) and the indexed reader (summary, summary
+//     CRC) both accept it;
+//   - the file is chunked: every message is in a chunk the summary's Chunk Index records describe, and the indexed
+//     reader, going through the chunk and message indexes, yields exactly the messages the stream reader saw;
+//   - it seeks: reading from a time in the middle (and a 0.1 s window there) loads only the chunks that overlap the
+//     requested time range (every read of the file is counted against the chunk indexes), and yields exactly the
+//     stream reader's messages of that range;
 //   - the data section's CRC-32 (Data End) equals the CRC-32 of the bytes before it (@foxglove/crc);
 //   - the Statistics record's counts equal the messages actually in the file, per channel;
 //   - every message is JSON valid against its channel's JSON Schema (types, required fields, nested);
@@ -15,6 +21,7 @@
 // Exit 0 and one summary line per channel when every check holds, 1 with the reason otherwise.
 import { readFileSync } from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { decompressHandlers } from "./src/mcap_decompress.js";
 import { crc32 } from "@foxglove/crc";
 import foxgloveJsonSchemas from "@foxglove/schemas/jsonschema.js";
 const foxgloveSchemas = foxgloveJsonSchemas;
@@ -100,7 +107,8 @@ function validate(value, schema, path, requireAll = false) {
 }
 
 // 1. Stream: every record in order, CRCs validated.
-const stream = new McapStreamReader({ validateCrcs: true });
+const stream = new McapStreamReader({ validateCrcs: true, decompressHandlers });
+const streamed = []; // every message, in file order: [logTime, channelId, sequence, data]
 stream.append(bytes);
 const schemas = new Map();
 const channels = new Map();
@@ -155,6 +163,7 @@ try {
         if (prev !== undefined && record.logTime < prev) fail(`${ch.topic}: log time goes back at message ${counts.get(ch.id)}`);
         lastTime.set(ch.id, record.logTime);
         counts.set(ch.id, counts.get(ch.id) + 1);
+        streamed.push([record.logTime, record.channelId, record.sequence, record.data]);
         for (const r of runs) {
           if (r.topic !== ch.topic) continue;
           if (!(r.field in msg)) fail(`${ch.topic}: message ${counts.get(ch.id) - 1} has no field '${r.field}'`);
@@ -191,14 +200,19 @@ if (!dataEnd) fail("no Data End record");
   if (dataEnd.dataSectionCrc !== expected) fail(`data section CRC ${dataEnd.dataSectionCrc} != computed ${expected}`);
 }
 
-// 3. The indexed reader: summary (Schema, Channel, Statistics), footer and summary CRC.
+// 3. The indexed reader: summary (Schema, Channel, Chunk Index, Statistics), footer and summary CRC. Every read it
+// makes is recorded, to tell which chunks a query loaded.
+const reads = [];
 const readable = {
   size: async () => BigInt(bytes.length),
-  read: async (o, l) => bytes.subarray(Number(o), Number(o + l)),
+  read: async (o, l) => {
+    reads.push([o, l]);
+    return bytes.subarray(Number(o), Number(o + l));
+  },
 };
 let indexed;
 try {
-  indexed = await McapIndexedReader.Initialize({ readable });
+  indexed = await McapIndexedReader.Initialize({ readable, decompressHandlers });
 } catch (e) {
   fail(`McapIndexedReader: ${e.message}`);
 }
@@ -213,6 +227,61 @@ for (const [id, n] of counts) {
 if (BigInt(total) !== indexed.statistics.messageCount) fail(`statistics message count ${indexed.statistics.messageCount} != ${total}`);
 if (indexed.channelsById.size !== channels.size) fail(`summary has ${indexed.channelsById.size} channels, data ${channels.size}`);
 if (indexed.schemasById.size !== schemas.size) fail(`summary has ${indexed.schemasById.size} schemas, data ${schemas.size}`);
+const chunkIndexes = indexed.chunkIndexes;
+if (total > 0 && chunkIndexes.length === 0) fail("no Chunk Index records: the file is not chunked");
+if (indexed.statistics.chunkCount !== chunkIndexes.length) fail(`statistics say ${indexed.statistics.chunkCount} chunks, the summary indexes ${chunkIndexes.length}`);
+
+// Messages through the indexes, compared with the stream's as sets ordered by (log time, channel, sequence): the
+// indexed reader merges chunks by log time, the stream is in file order.
+const key = (m) => `${m[0]}/${m[1]}/${m[2]}`;
+const sortKey = (a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : a[1] - b[1] || a[2] - b[2]);
+async function viaIndex(args) {
+  const out = [];
+  try {
+    for await (const m of indexed.readMessages(args)) out.push([m.logTime, m.channelId, m.sequence, m.data]);
+  } catch (e) {
+    fail(`McapIndexedReader.readMessages(${JSON.stringify(args, (k, v) => (typeof v === "bigint" ? `${v}` : v))}): ${e.message}`);
+  }
+  return out;
+}
+function sameMessages(a, b, what) {
+  if (a.length !== b.length) fail(`${what}: ${a.length} messages through the indexes, ${b.length} in the stream`);
+  const x = [...a].sort(sortKey), y = [...b].sort(sortKey);
+  for (let i = 0; i < x.length; ++i) {
+    if (key(x[i]) !== key(y[i]) || Buffer.compare(Buffer.from(x[i][3]), Buffer.from(y[i][3])) !== 0) {
+      fail(`${what}: message ${i} differs (${key(x[i])} through the indexes, ${key(y[i])} in the stream)`);
+    }
+  }
+}
+// Which chunks a query loaded: the reads that fall inside a chunk record (message index reads lie outside).
+function chunksRead(from) {
+  const loaded = new Set();
+  for (const [o, l] of reads.slice(from)) {
+    for (const c of chunkIndexes) {
+      if (o >= c.chunkStartOffset && o + l <= c.chunkStartOffset + c.chunkLength) loaded.add(c.chunkStartOffset);
+    }
+  }
+  return loaded;
+}
+sameMessages(await viaIndex({}), streamed, "all messages");
+let seekSummary = "";
+if (chunkIndexes.length >= 2) {
+  const first = indexed.statistics.messageStartTime, last = indexed.statistics.messageEndTime;
+  const t = first + ((last - first) * 6n) / 10n;
+  for (const [start, end] of [[t, undefined], [t, t + 100000000n]]) {
+    const before = reads.length;
+    const got = await viaIndex(end === undefined ? { startTime: start } : { startTime: start, endTime: end });
+    const hi = end ?? last;
+    sameMessages(got, streamed.filter((m) => m[0] >= start && m[0] <= hi), `messages in [${start}, ${hi}] ns`);
+    const loaded = chunksRead(before);
+    const overlapping = chunkIndexes.filter((c) => c.messageEndTime >= start && c.messageStartTime <= hi);
+    for (const c of chunkIndexes) {
+      if (loaded.has(c.chunkStartOffset) && !overlapping.includes(c)) fail(`reading from ${start} ns loaded the chunk at ${c.chunkStartOffset}, which ends before`);
+    }
+    if (loaded.size !== overlapping.length) fail(`reading [${start}, ${hi}] ns loaded ${loaded.size} chunks, ${overlapping.length} overlap it`);
+    seekSummary += `, [${start}, ${end === undefined ? "end" : hi}] ns loads ${loaded.size} of ${chunkIndexes.length} chunks`;
+  }
+}
 
 // 4. Expectations.
 if (expect) {
@@ -234,4 +303,9 @@ for (const r of runs) {
   if (![...channels.values()].some((c) => c.topic === r.topic)) fail(`--runs: no channel ${r.topic}`);
   console.log(`runs ${r.topic} ${r.field}: ${r.values.map((v) => `${v.value} x${v.count}`).join(" -> ")}`);
 }
-console.log(`check_mcap: OK: ${file}: ${total} messages on ${channels.size} channels, CRCs and statistics agree`);
+const compressed = chunkIndexes.reduce((a, c) => a + c.compressedSize, 0n);
+const uncompressed = chunkIndexes.reduce((a, c) => a + c.uncompressedSize, 0n);
+const compressions = [...new Set(chunkIndexes.map((c) => c.compression || "none"))].join("+");
+const ratio = compressed > 0n ? (Number(uncompressed) / Number(compressed)).toFixed(1) : "-";
+console.log(`check_mcap: OK: ${file}: ${total} messages on ${channels.size} channels, CRCs and statistics agree; ` +
+            `${chunkIndexes.length} chunks (${compressions}, ratio ${ratio}), read through the indexes${seekSummary}`);

@@ -11,6 +11,7 @@ import path from "node:path";
 import puppeteer from "puppeteer-core";
 import { PNG } from "pngjs";
 import { McapStreamReader } from "@mcap/core";
+import { decompressHandlers } from "./src/mcap_decompress.js";
 
 const [patSim, runFile, outFolder, timesArg] = process.argv.slice(2);
 const chromium = process.env.CHROMIUM ?? "/usr/bin/chromium";
@@ -30,7 +31,7 @@ const times = timesArg.split(",").map(Number);
 // The base positions from the log, read here independently of the page.
 const tf = [];
 {
-  const reader = new McapStreamReader();
+  const reader = new McapStreamReader({ decompressHandlers });
   reader.append(readFileSync(runFile));
   const channels = new Map();
   let r;

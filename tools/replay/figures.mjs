@@ -10,6 +10,7 @@
 import { readFileSync, writeFileSync, mkdirSync } from "node:fs";
 import path from "node:path";
 import { McapStreamReader } from "@mcap/core";
+import { decompressHandlers } from "./src/mcap_decompress.js";
 
 function fail(m) { console.error(`figures: FAIL: ${m}`); process.exit(1); }
 const [out, ...specs] = process.argv.slice(2);
@@ -17,7 +18,7 @@ if (!out || specs.length === 0) fail("usage: figures.mjs OUT_FOLDER label=run.mc
 mkdirSync(out, { recursive: true });
 
 function readRun(label, file) {
-  const reader = new McapStreamReader();
+  const reader = new McapStreamReader({ decompressHandlers });
   try { reader.append(readFileSync(file)); } catch (e) { fail(`${file}: ${e.message}`); }
   const channels = new Map();
   const run = { label, file, scene: [], tf: [], feet: [], status: [], region: null };

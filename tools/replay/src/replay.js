@@ -7,6 +7,7 @@
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import { McapStreamReader } from "@mcap/core";
+import { decompressHandlers } from "./mcap_decompress.js";
 
 const hud = document.getElementById("hud");
 const slider = document.getElementById("time");
@@ -49,7 +50,7 @@ const color = (c) => new THREE.Color(c.r, c.g, c.b);
 const run = { scene: [], tf: [], status: [], feet: [], duration: 0 };
 
 function parse(bytes) {
-  const reader = new McapStreamReader({ validateCrcs: true });
+  const reader = new McapStreamReader({ validateCrcs: true, decompressHandlers });
   reader.append(bytes);
   const channels = new Map();
   const decoder = new TextDecoder();

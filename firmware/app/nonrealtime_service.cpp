@@ -80,9 +80,9 @@ void NonRealtimeService::stop() {
     std::fclose(log_);
     log_ = nullptr;
   }
-  if (mcap_ != nullptr) {
+  if (mcap_ != nullptr && mcap_->isOpen()) {
+    // Closed but kept: the final status still reports what the log holds (or lost).
     if (const std::string e = mcap_->close(); !e.empty()) std::fprintf(stderr, "pat-firmware: log %s\n", e.c_str());
-    mcap_.reset();
   }
   if (fd_ >= 0) {
     ::close(fd_);
@@ -241,7 +241,7 @@ std::string NonRealtimeService::statusText() {
   s << "log_records: " << counters_.records << " (dropped " << records_.dropped() << ")\n";
   if (mcap_ != nullptr) {
     const log::McapWriter& w = mcap_->writer();
-    s << "log_file: " << (w.error().empty() ? "writing" : "stopped") << " (messages " << w.messageCount()
+    s << "log_file: " << (!w.error().empty() ? "stopped" : w.isOpen() ? "writing" : "closed") << " (messages " << w.messageCount()
       << ", chunks " << w.chunkCount() << ", bytes " << w.bytesWritten() << ", lost " << w.lostMessages() << ")\n";
     if (!w.error().empty()) s << "log_error: " << w.error() << "\n";
   }

@@ -180,4 +180,35 @@ TEST(RobotConfig, TheSafeOffRetryPeriodIsBounded) {
   EXPECT_EQ(parseRobotConfig(fast, "robot.cfg").safe_off_retry_ms, 10);
 }
 
+// The MCAP log's chunking (firmware/log/mcap_writer.hpp): 4 KiB .. 64 MiB, 10 ms .. 1 s (a cut log loses at most
+// one chunk, so at most a second), compression none or zstd; each refusal names the key.
+TEST(RobotConfig, TheLogChunkingIsBoundedAndNamed) {
+  const std::string text = shippedRobotConfig("pat-robot.cfg");
+  const RobotConfig shipped = parseRobotConfig(text, "robot.cfg");
+  EXPECT_EQ(shipped.log_chunk_bytes, 1 << 20);
+  EXPECT_EQ(shipped.log_chunk_seconds, 0.5);
+  EXPECT_EQ(shipped.log_compression, "zstd");
+  auto replaced = [&](const std::string& key, const std::string& value) {
+    const auto at = text.find("\n" + key + " = ");
+    EXPECT_NE(at, std::string::npos) << key;
+    const auto end = text.find('\n', at + 1);
+    return text.substr(0, at + 1) + key + " = " + value + text.substr(end);
+  };
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"chunk_bytes", "4095"}, {"chunk_bytes", "67108865"}, {"chunk_seconds", "0.009"},
+      {"chunk_seconds", "1.5"}, {"compression", "lz4"}};
+  for (const auto& [key, value] : bad) {
+    try {
+      parseRobotConfig(replaced(key, value), "robot.cfg");
+      ADD_FAILURE() << "log." << key << " = " << value << " was accepted";
+    } catch (const rmpwbc::config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("log." + key), std::string::npos) << e.what();
+    }
+  }
+  const RobotConfig small = parseRobotConfig(replaced("chunk_bytes", "4096"), "robot.cfg");
+  EXPECT_EQ(small.log_chunk_bytes, 4096);
+  EXPECT_EQ(parseRobotConfig(replaced("compression", "none"), "robot.cfg").log_compression, "none");
+  EXPECT_EQ(parseRobotConfig(replaced("chunk_seconds", "1"), "robot.cfg").log_chunk_seconds, 1.0);
+}
+
 }  // namespace

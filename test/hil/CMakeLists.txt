@@ -1,6 +1,6 @@
 # Hardware in the loop: the pat-firmware binary against `pat-sim hil`, as separate processes over OS transports.
 foreach(scenario stepping push-baseline push-proposed push-no-avoidance missing-motor sigterm stale-motor stale-imu
-        stale-mocap bad-frames late-replies imu-checksum imu-frozen mocap-nan config-errors mcap-log
+        stale-mocap bad-frames late-replies imu-checksum imu-frozen mocap-nan config-errors mcap-log mcap-log-full-disk
         all-motors-silent motor-error-code bus-off can-closed joint-full-scale imu-nan encoder-slip torque-limit
         imu-accel-bias overrun bus-off-retry can-closed-sigterm joint-velocity-implausible)
   add_test(NAME Hil.${scenario}

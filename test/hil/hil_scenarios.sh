@@ -5,7 +5,7 @@
 #   hil_scenarios.sh <build-dir> <source-dir> <scenario>
 # scenarios: stepping | push-baseline | push-proposed | push-no-avoidance | missing-motor | sigterm |
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
-#            mocap-nan | config-errors | mcap-log | all-motors-silent | motor-error-code | bus-off | can-closed |
+#            mocap-nan | config-errors | mcap-log | mcap-log-full-disk | all-motors-silent | motor-error-code | bus-off | can-closed |
 #            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun | bus-off-retry |
 #            can-closed-sigterm | joint-velocity-implausible
 # Each scenario prints what it checks and exits non-zero on the first failed check.
@@ -38,13 +38,15 @@ controller_variant() {  # $1: strategy -> a copy of the shipped pat.cfg with the
   esac
   echo "$out"
 }
-# Starts pat-sim hil (it creates the IMU pseudo-terminal and the CAN socket), then pat-firmware.
+# Starts pat-sim hil (it creates the IMU pseudo-terminal and the CAN socket), then pat-firmware (through fw_wrap, a
+# command that execs it, when a scenario sets one).
+fw_wrap=()
 start() {  # pat-sim hil options...
   "$sim" hil --can "$work/can0" --imu "$work/imu" --mocap-port "$port" --operator "$work/operator.sock" \
          --out "$work/hil" "$@" > "$work/sim.out" 2>&1 &
   sim_pid=$!
   for _ in $(seq 100); do [ -e "$work/imu" ] && break; sleep 0.05; done
-  "$fw" --config "$work/robot.cfg" > "$work/fw.out" 2>&1 &
+  "${fw_wrap[@]}" "$fw" --config "$work/robot.cfg" > "$work/fw.out" 2>&1 &
   fw_pid=$!
 }
 finish() {  # waits for pat-sim, stops pat-firmware with SIGTERM; sets sim_rc, fw_rc
@@ -173,6 +175,54 @@ case $scenario in
       --expect "/tf=foxglove.FrameTransforms:*,/joint_states=rmpwbc.JointStates:*,/sensors=rmpwbc.SensorFrame:*,/base_state=rmpwbc.BaseState:*,/controller/status=rmpwbc.ControllerStatus:*,/timing=rmpwbc.Timing:*,/lifecycle=rmpwbc.Lifecycle:*" ||
       fail "the firmware's MCAP log did not read back"
     check "pat-firmware's MCAP log read back by @mcap/core: 7 channels, one message each per tick, at least 2 s of STEP"
+    info=$("$build/tools/pat_log/pat-log" info "$work/fw.mcap") || fail "pat-log info: $info"
+    echo "$info" | grep -q "^state: complete, indexed" && echo "$info" | grep -q "^chunks: [0-9]*, [0-9]* zstd$" ||
+      fail "pat-log info: $info"
+    grep -q "^log_file: closed (messages [1-9][0-9]*, chunks [1-9][0-9]*, bytes [1-9][0-9]*, lost 0)$" "$work/fw.out" ||
+      fail "the final status does not report the closed log: $(grep '^log_' "$work/fw.out")"
+    check "chunked, zstd-compressed and indexed: $(echo "$info" | grep -E '^(chunks|records):' | tr '\n' ' ')"
+    ;;
+  mcap-log-full-disk)
+    # The disk fills under the firmware's MCAP log (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail with EFBIG): the log
+    # stops with a reported error and a count of what it lost, the control loop runs on untouched, and what
+    # reached the disk recovers.
+    make_configs 500 "$src/sim_host/config/pat.cfg"
+    sed -i -e "s#^path = .*pat-firmware.csv#path = $work/fw.mcap#" "$work/robot.cfg"
+    grep -q "^path = $work/fw.mcap" "$work/robot.cfg" || fail "could not set log.path in the robot configuration"
+    fw_wrap=(bash -c 'trap "" XFSZ; ulimit -f 400; exec "$0" "$@"')
+    start --duration 6
+    for _ in $(seq 400); do grep -q "^pat-firmware: log stopped" "$work/fw.out" && break; sleep 0.05; done
+    live=$("$ctl" --socket "$work/operator.sock" status 2>&1) || fail "pat-ctl status: $live"
+    echo "$live" | grep -q "^log_file: stopped (messages [1-9][0-9]*, chunks [1-9][0-9]*, bytes [0-9]*, lost [1-9][0-9]*)$" &&
+      echo "$live" | grep -q "^log_error: mcap $work/fw.mcap: write failed: File too large" ||
+      fail "pat-ctl status during the run does not show the stopped log: $(echo "$live" | grep -E '^(state|log_)')"
+    check "pat-ctl status during the run: $(echo "$live" | grep -E '^(state|log_file):' | tr '\n' ' ')"
+    finish
+    cat "$work/sim.out"
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM (expected 0)"
+    [ "$sim_rc" -eq 0 ] || fail "the robot did not step to the end with its log stopped (pat-sim hil exit $sim_rc)"
+    check "the robot stepped to the end, pat-firmware exited 0 after SIGTERM"
+    grep -q "^pat-firmware: log stopped: mcap $work/fw.mcap: write failed: File too large (logging stopped); the control loop goes on$" \
+      "$work/fw.out" || fail "no report of the stopped log: $(grep -i 'log' "$work/fw.out" | head -n 5)"
+    check "reported: $(grep '^pat-firmware: log stopped' "$work/fw.out")"
+    status=$(grep "^log_file: stopped" "$work/fw.out") || fail "the final status does not say the log stopped: $(grep '^log_' "$work/fw.out")"
+    lost=$(echo "$status" | sed -n 's/.*lost \([0-9]*\))$/\1/p')
+    in_file=$(echo "$status" | sed -n 's/.*(messages \([0-9]*\),.*/\1/p')
+    [ "${lost:-0}" -gt 1000 ] && [ "${in_file:-0}" -gt 0 ] || fail "the status counts no loss: $status"
+    grep -q "^log_error: mcap $work/fw.mcap: write failed: File too large" "$work/fw.out" || fail "no log_error in the status"
+    check "final status: $status"
+    grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "the control thread allocated after start-up"
+    grep -q "log_records: [0-9]* (dropped 0)" "$work/fw.out" || fail "log records dropped from the ring"
+    check "the control thread did not notice: zero allocations, no record dropped from the ring"
+    size=$(stat -c %s "$work/fw.mcap"); [ "$size" -le 409600 ] || fail "the log grew past the limit: $size bytes"
+    "$build/tools/pat_log/pat-log" recover "$work/fw.mcap" "$work/recovered.mcap" > "$work/recover.out" 2>&1 ||
+      fail "pat-log recover: $(cat "$work/recover.out")"
+    grep -q "wrote $work/recovered.mcap: $in_file messages" "$work/recover.out" ||
+      fail "the recovered log does not hold the $in_file messages in the file: $(cat "$work/recover.out")"
+    node "$src/tools/replay/check_mcap.mjs" "$work/recovered.mcap" --min-count 100 \
+      --expect "/tf=foxglove.FrameTransforms:*,/joint_states=rmpwbc.JointStates:*,/sensors=rmpwbc.SensorFrame:*,/base_state=rmpwbc.BaseState:*,/controller/status=rmpwbc.ControllerStatus:*,/timing=rmpwbc.Timing:*,/lifecycle=rmpwbc.Lifecycle:*" ||
+      fail "the recovered log did not read back"
+    check "pat-log recover: the $in_file messages on the disk read back by @mcap/core ($size bytes written before the disk was full)"
     ;;
   missing-motor)
     make_configs 500 "$src/sim_host/config/pat.cfg"

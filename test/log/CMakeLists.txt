@@ -10,6 +10,10 @@ rmpwbc_add_test(test_log_messages SOURCES test_log_messages.cpp LIBS rmpwbc::log
 add_test(NAME test_mcap_read_back COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_read_back.sh ${PROJECT_BINARY_DIR}
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_mcap_read_back PROPERTIES LABELS log TIMEOUT 60)
+# Cut, killed and full-disk logs, and pat-log recover / info, read back by @mcap/core.
+add_test(NAME test_mcap_recover COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_recover.sh ${PROJECT_BINARY_DIR}
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_mcap_recover PROPERTIES LABELS log TIMEOUT 120)
 # The replay page (tools/replay) in headless Chromium.
 add_test(NAME test_replay_page COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_page.sh ${PROJECT_BINARY_DIR}
          ${PROJECT_SOURCE_DIR})

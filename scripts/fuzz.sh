@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-${FUZZ_SECONDS:-60}}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(mit_motor_bus mip_imu mocap_packet config_file urdf_parser model_eval); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(mit_motor_bus mip_imu mocap_packet config_file urdf_parser model_eval mcap_scanner); fi
 scripts/install-deps.sh
 CXX=${FUZZ_CXX:-clang++-14}
 command -v "$CXX" >/dev/null || CXX=clang++
@@ -24,8 +24,9 @@ declare -A sources=(
   [config_file]="firmware/config/config_file.cpp firmware/control/locomotion_config_file.cpp"
   [urdf_parser]="codegen/urdf/urdf_parser.cpp"
   [model_eval]="codegen/tools/model_eval_input.cpp"
+  [mcap_scanner]="firmware/log/mcap_scanner.cpp firmware/log/mcap_writer.cpp firmware/log/mcap_compression.cpp firmware/log/mcap_record_encoding.cpp firmware/log/mcap_format.cpp firmware/log/crc32.cpp"
 )
-declare -A libs=([urdf_parser]="-ltinyxml2")
+declare -A libs=([urdf_parser]="-ltinyxml2" [mcap_scanner]="-lzstd")
 status=0
 for t in "${targets[@]}"; do
   exe="$out/fuzz_$t"

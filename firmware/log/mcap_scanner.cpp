@@ -353,16 +353,20 @@ McapScanResult scanMcap(const std::string& path, McapScanVisitor& visitor) {
     r.error = path + ": " + std::strerror(errno);
     return r;
   }
-  if (r.file_size == 0) {
-    r.error = path + ": empty file, not MCAP";
+  r = scanMcapStream(file.get(), r.file_size, visitor);
+  if (!r.error.empty()) r.error = path + ": " + r.error;
+  return r;
+}
+
+McapScanResult scanMcapStream(std::FILE* stream, std::uint64_t size, McapScanVisitor& visitor) {
+  McapScanResult r;
+  r.file_size = size;
+  if (size == 0) {
+    r.error = "empty file, not MCAP";
     return r;
   }
-  Scanner(file.get(), r, visitor).run();
-  if (!r.error.empty()) {
-    r.error = path + ": " + r.error;
-    return r;
-  }
-  r.indexed = r.data_end && hasSummary(file.get(), r.file_size);
+  Scanner(stream, r, visitor).run();
+  if (r.error.empty()) r.indexed = r.data_end && hasSummary(stream, size);
   return r;
 }
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <string_view>
@@ -55,5 +56,7 @@ struct McapScanResult {
 };
 
 McapScanResult scanMcap(const std::string& path, McapScanVisitor& visitor);
+// The same over an open stream of `size` bytes (seekable: the summary check reads the end), e.g. fmemopen's.
+McapScanResult scanMcapStream(std::FILE* stream, std::uint64_t size, McapScanVisitor& visitor);
 
 }  // namespace rmpwbc::log

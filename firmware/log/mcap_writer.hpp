@@ -14,14 +14,17 @@
 // closed before the cut intact, and a streaming reader reads them; `pat-log recover` turns such a file into a
 // complete indexed one (firmware/log/mcap_recovery.hpp).
 //
-// Memory: one chunk of records (chunk_bytes plus the last message), its compressed copy, the open chunk's message
-// index entries (16 bytes per message), and one Chunk Index entry per closed chunk kept until close() writes the
-// summary (about 220 bytes for a 9-channel log, so 1 MiB chunks of pat-sim's log, about 12,000 an hour of
-// simulated time, keep about 2.6 MB).
+// Memory, fixed: the open chunk's records (chunk_bytes plus a 64 KiB margin, reserved at open), the compressor's
+// output buffer (zstd's bound of the largest chunk) and its context (0.58 MB at level 1), the open chunk's message
+// index entries (16 bytes per message). Growing: one Chunk Index entry per closed chunk until close() writes the
+// summary: 80 bytes plus 16 per channel in the chunk (240 with pat-sim's 9 channels, 208 with pat-firmware's 7),
+// and the vector's spare capacity. Per hour, with the default 1 MiB / 0.5 s chunks: pat-sim's log (3.5 MB/s of
+// records, 3.35 chunks/s) about 12,000 chunks, 2.9 MB of memory and 2.0 MB of summary in the file; pat-firmware's
+// (2.7 MB/s, 2.56 chunks/s) about 9,200 chunks, 1.9 MB and 1.4 MB.
 //
 // Not for the control tick: it allocates, compresses and writes a file. Errors: open() returns a sentence. A
-// failed write (e.g. ENOSPC) stops the log: error() says why, the messages of the chunk being written and every
-// later one are counted in lostMessages(), nothing more is written, close() returns the error.
+// failed write (e.g. ENOSPC) stops the log: error() says why, the messages of a chunk that did not reach the file
+// and every later one are counted in lostMessages(), nothing more is written, close() returns the error.
 #pragma once
 
 #include <cstdint>

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include <fcntl.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include "firmware/io/command_frame.hpp"
@@ -200,8 +201,22 @@ TEST(ImuPtyStreamer, AReaderOfTheLinkGetsValidPacketsOfARobotStandingStill) {
   // 10 ms of calls every 0.5 ms at 500 Hz: 5 packets (the first at once).
   for (std::int64_t t = 1'000'000; t < 11'000'000; t += 500'000) imu.publish(t);
   EXPECT_EQ(imu.packetsWritten(), 5u);
+  // A pseudo-terminal may hand the bytes over in pieces (one read returned a single packet on a loaded machine):
+  // read until the five packets' bytes are in, or nothing more comes for a second.
   std::uint8_t bytes[4096];
-  const ssize_t got = ::read(fd, bytes, sizeof(bytes));
+  ssize_t got = 0;
+  for (;;) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 1000) <= 0) break;
+    const ssize_t n = ::read(fd, bytes + got, sizeof(bytes) - static_cast<std::size_t>(got));
+    if (n <= 0) break;
+    got += n;
+    if (got == static_cast<ssize_t>(sizeof(bytes))) break;
+    int packets = 0;
+    rmpwbc::hal::imu::MipFramer count;
+    for (ssize_t i = 0; i < got; ++i) packets += count.push(bytes[i]) ? 1 : 0;
+    if (packets >= 5) break;
+  }
   ::close(fd);
   ASSERT_GT(got, 0);
   rmpwbc::hal::imu::MipFramer framer;

@@ -11,8 +11,8 @@ add_test(NAME test_mcap_read_back COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_mcap_read_back PROPERTIES LABELS log TIMEOUT 60)
 # Cut, killed and full-disk logs, and pat-log recover / info, read back by @mcap/core.
-add_test(NAME test_mcap_recover COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_recover.sh ${PROJECT_BINARY_DIR}
-         ${PROJECT_SOURCE_DIR})
+add_test(NAME test_mcap_recover COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_recover.sh $<TARGET_FILE:pat-sim>
+         $<TARGET_FILE:pat-log> ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_mcap_recover PROPERTIES LABELS log TIMEOUT 120)
 # The replay page (tools/replay) in headless Chromium.
 add_test(NAME test_replay_page COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_page.sh ${PROJECT_BINARY_DIR}

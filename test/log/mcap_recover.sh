@@ -8,17 +8,16 @@
 #   4. a full disk (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail with EFBIG): pat-sim reports the stopped log and
 #      the lost messages without crashing, and what reached the disk recovers;
 #   5. pat-log's errors: missing file, not MCAP, OUT = IN, OUT exists, usage.
-# Usage: mcap_recover.sh BUILD_DIR SOURCE_DIR
+# Usage: mcap_recover.sh PAT_SIM PAT_LOG SOURCE_DIR
 set -uo pipefail
-build=$1; src=$2
+sim=$1; patlog=$2; src=$3
 work=$(mktemp -d /tmp/rmpwbc-mcap-recover.XXXXXX); sim_pid=""
 trap '[ -n "$sim_pid" ] && kill -KILL "$sim_pid" 2>/dev/null; rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 ok() { echo "ok: $*"; }
-sim=$build/sim_host/app/pat-sim
-patlog=$build/tools/pat_log/pat-log
 command -v node >/dev/null || fail "node not found: scripts/install-deps.sh installs it (make test does)"
 [ -f "$src/tools/replay/node_modules/fzstd/package.json" ] || fail "tools/replay/node_modules missing: build the target replay_page (npm ci)"
+[ -x "$sim" ] || fail "$sim missing: build the target pat-sim"
 [ -x "$patlog" ] || fail "$patlog missing: build the target pat-log"
 check_mcap() { node "$src/tools/replay/check_mcap.mjs" "$@" > "$work/check.out" 2>&1 || { cat "$work/check.out"; fail "check_mcap $1"; }; tail -n 1 "$work/check.out"; }
 

@@ -83,8 +83,11 @@ stage() {
   echo "stage $number chose: ${best[*]:-(config values)}"
 }
 
-stage 1 "tvr.replan_velocity_error=0.05" "tvr.replan_velocity_error=0.08" "tvr.replan_velocity_error=0.12" \
-        "tvr.replan_velocity_error=0.16"
+# The replanning threshold's grid starts at 1.5 times the largest deviation from the plan's pendulum that stepping in
+# place shows on training seeds (0.046 m/s, seeds 101-103, 30 s: pat-sim step --steps, column dev), so that an
+# undisturbed swing is never planned twice.
+stage 1 "tvr.replan_velocity_error=0.07" "tvr.replan_velocity_error=0.08" "tvr.replan_velocity_error=0.10" \
+        "tvr.replan_velocity_error=0.12" "tvr.replan_velocity_error=0.16"
 stage 2 "collision.kd=30" "collision.kd=60" "collision.kd=120"
 stage 3 "collision.r=0.08;collision.mu=0.05" "collision.r=0.12;collision.mu=0.05" "collision.r=0.08;collision.mu=0.2" \
         "collision.r=0.12;collision.mu=0.2"

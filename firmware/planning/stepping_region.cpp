@@ -1,7 +1,9 @@
 #include "firmware/planning/stepping_region.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace rmpwbc::planning {
 namespace {
@@ -46,6 +48,14 @@ RegionError validate(const SteppingRegionParameters& p) {
   return RegionError::kNone;
 }
 
+// The point of segment [a, b] nearest to p.
+Eigen::Vector2d nearestOnSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return a + t * ab;
+}
+
 bool clampToSteppingRegion(const SteppingRegionParameters& p, gait::Foot swing_foot, Eigen::Vector2d& offset) {
   const double side = sideOf(swing_foot);
   double lo = 0.0;
@@ -54,36 +64,54 @@ bool clampToSteppingRegion(const SteppingRegionParameters& p, gait::Foot swing_f
   const Eigen::Vector2d original = offset;
   offset.x() = std::clamp(offset.x(), p.min_forward, p.max_forward);
   offset.y() = std::clamp(offset.y(), lo, hi);
-  if (p.type == SteppingRegionType::kExtended) {
-    // In the keep-out: leave it across the nearest edge, the lateral one (own side) or the slanted fore-aft one on
-    // the plan's side. In (own, |x|) the fore-aft edge is the line |x| = c - k own; its unit normal (k, 1)/|(k, 1)|
-    // points out of the keep-out.
-    const double own = side * offset.y();  // lateral offset to the swing foot's own side
+  if (p.type != SteppingRegionType::kExtended) return offset != original;
+  const double own = side * offset.y();  // lateral offset to the swing foot's own side
+  if (!(own < p.side_by_side_min_width && std::abs(offset.x()) < keepOutHalfLength(p, own))) {
+    // The box's nearest point is admissible, so it is the region's nearest point (the region lies in the box).
+    return offset != original;
+  }
+  if (p.crossing_clearance_slope == 0.0) {
+    // A rectangle: the box and the keep-out have parallel edges, so the nearest point leaves the keep-out across
+    // its nearer edge from the box's nearest point (lateral, or fore-aft keeping the plan's side; ties lateral).
     const double lateral_move = p.side_by_side_min_width - own;
-    const double k = p.crossing_clearance_slope;
-    const double norm = std::sqrt(1.0 + k * k);
-    const double fore_aft_move = (keepOutHalfLength(p, own) - std::abs(offset.x())) / norm;
-    if (lateral_move > 0.0 && fore_aft_move > 0.0) {
-      const double sign = offset.x() < 0.0 ? -1.0 : 1.0;
-      if (lateral_move <= fore_aft_move) {
-        offset.y() = side * p.side_by_side_min_width;
-      } else if (k == 0.0) {
-        offset.x() = sign * p.crossing_clearance;
-      } else {
-        // The foot of the perpendicular on the edge; past the edge's top (own = side_by_side_min_width) the nearest
-        // point of the edge is its end.
-        double own_out = own + fore_aft_move * k / norm;
-        double x_out = std::abs(offset.x()) + fore_aft_move / norm;
-        if (own_out > p.side_by_side_min_width) {
-          own_out = p.side_by_side_min_width;
-          x_out = keepOutHalfLength(p, own_out);
-        }
-        offset.y() = side * own_out;
-        offset.x() = sign * x_out;
-      }
+    const double fore_aft_move = p.crossing_clearance - std::abs(offset.x());
+    if (lateral_move <= fore_aft_move) {
+      offset.y() = side * p.side_by_side_min_width;
+    } else {
+      offset.x() = offset.x() < 0.0 ? -p.crossing_clearance : p.crossing_clearance;
+    }
+    return true;
+  }
+  // A trapezoid: the nearest point of the region's boundary to the planned point itself, over every edge of
+  // box-minus-keep-out, in (own side, forward) coordinates. Ties keep the first edge: the keep-out's lateral edge,
+  // then its forward edge (fore-aft ties go forward).
+  const Eigen::Vector2d planned(side * original.y(), original.x());
+  const double w0 = p.side_by_side_min_width;
+  const double crossed = -p.max_crossing;
+  const double top = keepOutHalfLength(p, w0);
+  const double bottom = keepOutHalfLength(p, crossed);
+  const std::array<std::array<Eigen::Vector2d, 2>, 8> edges{{
+      {Eigen::Vector2d(w0, -top), Eigen::Vector2d(w0, top)},                         // keep-out, lateral
+      {Eigen::Vector2d(w0, top), Eigen::Vector2d(crossed, bottom)},                  // keep-out, forward
+      {Eigen::Vector2d(w0, -top), Eigen::Vector2d(crossed, -bottom)},                // keep-out, backward
+      {Eigen::Vector2d(crossed, bottom), Eigen::Vector2d(crossed, p.max_forward)},   // box, crossing limit
+      {Eigen::Vector2d(crossed, -bottom), Eigen::Vector2d(crossed, p.min_forward)},
+      {Eigen::Vector2d(crossed, p.max_forward), Eigen::Vector2d(p.max_outward, p.max_forward)},  // box, x limits
+      {Eigen::Vector2d(crossed, p.min_forward), Eigen::Vector2d(p.max_outward, p.min_forward)},
+      {Eigen::Vector2d(p.max_outward, p.min_forward), Eigen::Vector2d(p.max_outward, p.max_forward)},
+  }};
+  Eigen::Vector2d best = edges[0][0];
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const auto& e : edges) {
+    const Eigen::Vector2d q = nearestOnSegment(planned, e[0], e[1]);
+    const double d = (q - planned).squaredNorm();
+    if (d < best_distance) {
+      best_distance = d;
+      best = q;
     }
   }
-  return offset != original;
+  offset = Eigen::Vector2d(best.y(), side * best.x());
+  return true;
 }
 
 bool inSteppingRegion(const SteppingRegionParameters& p, gait::Foot swing_foot, const Eigen::Vector2d& offset,

@@ -8,6 +8,9 @@ target_link_libraries(locomotion_probe PRIVATE rmpwbc::locomotion_config rmpwbc:
 rmpwbc_add_test(test_push_recovery SOURCES test_push_recovery.cpp LIBS rmpwbc::push_recovery LABELS control)
 # The push-recovery sweep (pat-sim sweep) on a tiny grid: thread-count independence, Table I ratios, bad specs.
 rmpwbc_add_test(test_push_sweep SOURCES test_push_sweep.cpp LIBS rmpwbc::push_recovery LABELS control)
+# Disturbance replanning of the footstep and the step report, closed loop on pat.cfg (training seeds).
+rmpwbc_add_test(test_footstep_replanning SOURCES test_footstep_replanning.cpp LIBS rmpwbc::pat_scenarios
+                LABELS control)
 # Real-time factor of the full stack (make bench).
 rmpwbc_add_benchmark(bench_locomotion SOURCES bench_locomotion.cpp LIBS rmpwbc::pat_scenarios)
 # pat-sim sweep's progress output (terminal and log styles).

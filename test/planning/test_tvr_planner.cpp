@@ -188,13 +188,10 @@ TEST(SteppingRegion, ClampIsAProjectionOntoTheRegion) {
 
 // The clamp is the Euclidean projection onto the (non-convex) extended region: no admissible point of a fine grid
 // is nearer to the planned footstep than the clamped one (up to the grid's half-diagonal).
-TEST(SteppingRegion, ExtendedClampIsTheNearestAdmissiblePoint) {
-  const std::uint64_t seed = 4242;
+void expectClampIsTheNearestAdmissiblePoint(const SteppingRegionParameters& p, std::uint64_t seed, double spread) {
   SCOPED_TRACE("seed " + std::to_string(seed));
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-0.6, 0.6);
-  SteppingRegionParameters p;
-  p.type = SteppingRegionType::kExtended;
+  std::uniform_real_distribution<double> u(-spread, spread);
   ASSERT_EQ(validate(p), RegionError::kNone);
   constexpr double kStep = 0.002;
   const double slack = kStep * std::sqrt(0.5) + 1e-12;
@@ -206,6 +203,7 @@ TEST(SteppingRegion, ExtendedClampIsTheNearestAdmissiblePoint) {
     const Eigen::Vector2d planned(planned_x, planned_y);
     Eigen::Vector2d clamped = planned;
     clampToSteppingRegion(p, foot, clamped);
+    EXPECT_TRUE(inSteppingRegion(p, foot, clamped, 1e-12)) << "clamped " << clamped.transpose();
     const double d_clamp = (clamped - planned).norm();
     double d_best = 1e9;
     for (double x = p.min_forward; x <= p.max_forward + 1e-12; x += kStep) {
@@ -216,6 +214,82 @@ TEST(SteppingRegion, ExtendedClampIsTheNearestAdmissiblePoint) {
     }
     EXPECT_LE(d_clamp, d_best + slack) << "planned " << planned.transpose() << " clamped " << clamped.transpose();
   }
+}
+
+TEST(SteppingRegion, ExtendedClampIsTheNearestAdmissiblePoint) {
+  SteppingRegionParameters p;
+  p.type = SteppingRegionType::kExtended;
+  expectClampIsTheNearestAdmissiblePoint(p, 4242, 0.6);
+}
+
+// pat.cfg's keep-out: a trapezoid whose fore-aft half-length grows with the crossing (0.06 + 0.83 c), from the
+// legs' capsules. Planned footsteps near the stance foot, where the keep-out is.
+SteppingRegionParameters trapezoidRegion() {
+  SteppingRegionParameters p;
+  p.type = SteppingRegionType::kExtended;
+  p.max_crossing = 0.12;
+  p.side_by_side_min_width = 0.03;
+  p.crossing_clearance = 0.06;
+  p.crossing_clearance_slope = 0.83;
+  return p;
+}
+
+TEST(SteppingRegion, TrapezoidKeepOutClampIsTheNearestAdmissiblePoint) {
+  expectClampIsTheNearestAdmissiblePoint(trapezoidRegion(), 777, 0.2);
+}
+
+// Hand-computed projections out of the trapezoid, and the rectangle as its zero-slope case.
+TEST(SteppingRegion, TrapezoidKeepOutAsksMoreForeAftTheDeeperTheCrossing) {
+  const SteppingRegionParameters p = trapezoidRegion();
+  // A left swing landing 10 cm across (own side -0.10), 5 cm ahead: inside the keep-out (half-length
+  // 0.06 + 0.083 = 0.143). The nearest edge is the slanted one: move along its normal (k, 1)/|(k, 1)| in
+  // (own side, x) by the distance (0.143 - 0.05) / sqrt(1 + k^2).
+  Eigen::Vector2d offset(0.05, -0.10);
+  EXPECT_FALSE(inSteppingRegion(p, Foot::kLeft, offset));
+  EXPECT_TRUE(clampToSteppingRegion(p, Foot::kLeft, offset));
+  const double k = 0.83;
+  const double d = (0.06 + k * 0.10 - 0.05) / std::sqrt(1.0 + k * k);
+  EXPECT_NEAR(offset.x(), 0.05 + d / std::sqrt(1.0 + k * k), 1e-12);
+  EXPECT_NEAR(offset.y(), -0.10 + d * k / std::sqrt(1.0 + k * k), 1e-12);
+  // On the edge: the half-length there equals the new fore-aft offset.
+  EXPECT_NEAR(std::abs(offset.x()), 0.06 - k * offset.y(), 1e-12);
+  // The same for a right swing, behind the stance foot (mirrored: own side is -y).
+  Eigen::Vector2d mirrored(-0.05, 0.10);
+  EXPECT_TRUE(clampToSteppingRegion(p, Foot::kRight, mirrored));
+  EXPECT_NEAR(mirrored.x(), -offset.x(), 1e-12);
+  EXPECT_NEAR(mirrored.y(), -offset.y(), 1e-12);
+  // Close beside the stance foot (own side 0.02, level): out across the lateral edge, the nearer one.
+  Eigen::Vector2d beside(0.0, 0.02);
+  EXPECT_TRUE(clampToSteppingRegion(p, Foot::kLeft, beside));
+  EXPECT_DOUBLE_EQ(beside.y(), 0.03);
+  EXPECT_DOUBLE_EQ(beside.x(), 0.0);
+  // Outside the keep-out nothing moves: 3 cm crossed needs 0.06 + 0.0249 fore-aft; 9 cm is enough.
+  Eigen::Vector2d clear(0.09, -0.03);
+  EXPECT_TRUE(inSteppingRegion(p, Foot::kLeft, clear));
+  EXPECT_FALSE(clampToSteppingRegion(p, Foot::kLeft, clear));
+  // Slope 0 is the rectangle: a level crossing goes straight to +-crossing_clearance.
+  SteppingRegionParameters rectangle = p;
+  rectangle.crossing_clearance_slope = 0.0;
+  Eigen::Vector2d level(0.01, -0.10);
+  EXPECT_TRUE(clampToSteppingRegion(rectangle, Foot::kLeft, level));
+  EXPECT_DOUBLE_EQ(level.x(), 0.06);
+  EXPECT_DOUBLE_EQ(level.y(), -0.10);
+}
+
+TEST(SteppingRegion, TrapezoidKeepOutMustFitTheBox) {
+  SteppingRegionParameters p = trapezoidRegion();
+  ASSERT_EQ(validate(p), RegionError::kNone);
+  p.crossing_clearance_slope = -0.1;
+  EXPECT_EQ(validate(p), RegionError::kBadKeepOut);
+  p = trapezoidRegion();
+  p.crossing_clearance_slope = 2.5;  // negative half-length at the lateral edge: 0.06 - 2.5 * 0.03
+  EXPECT_EQ(validate(p), RegionError::kBadKeepOut);
+  p = trapezoidRegion();
+  p.max_crossing = 0.3;  // 0.06 + 0.83 * 0.3 = 0.309 > max_forward 0.26
+  EXPECT_EQ(validate(p), RegionError::kBadKeepOut);
+  p = trapezoidRegion();
+  p.crossing_clearance_slope = std::nan("");
+  EXPECT_EQ(validate(p), RegionError::kNonFinite);
 }
 
 // A crossing footstep beside the stance foot is moved ahead of or behind it by the crossing clearance.

@@ -10,9 +10,11 @@
 #   1. tvr.replan_velocity_error (disturbance replanning threshold)
 #   2. collision.kd (the collision RMP's damping)
 #   3. collision.r and collision.mu (its range and priority)
-# Selection rule, per stage: among the points whose collision failures (trials with a leg collision) are at most
-# 0.5 % of the trials, the highest success rate (ties: fewer collisions, then the earlier point); if no point is
-# under the cap, the fewest collisions. Reported results use other seeds: the push sweep's seeds 1-5 (make sweep) and
+# Selection rule, per stage: the highest success rate (the paper's measure: a trial fails when the robot falls or
+# its legs collide); among the points within 0.2 points of it, the fewest trials with a leg collision (then the
+# higher success rate, then the earlier point). A first rule (success only under a cap of 0.5 % collision trials) chose collision.r 0.12 at
+# 86.4 % success against 89.4 % and was dropped: most collision trials fall anyway, their collision within 40 ms of
+# the fall (docs/results/push-tuning/README.md). Reported results use other seeds: the push sweep's seeds 1-5 (make sweep) and
 # the Fig. 4(b) check on seeds 201-220; neither is ever run here.
 # Writes <out>/tune.csv (one row per point), <out>/tune.md and <out>/chosen.txt (the --set list of the winner).
 # Resumable: a point whose sweep folder is complete is not run again. About 2-3 min per point on 2 cores.
@@ -50,7 +52,7 @@ best=()  # the --set arguments of the best point so far
 stage() {
   local number=$1
   shift
-  local chosen_score="" chosen=()
+  local chosen=() points=() point_sets=()
   for point in "$@"; do
     # A point is "key=value[;key=value...]", applied on top of the best point of the earlier stages.
     local sets=("${best[@]}")
@@ -70,15 +72,26 @@ stage() {
     echo "$number,$name,\"${sets[*]}\",$trials,$success,$collisions,$crossing,$among" >> "$out/tune.csv"
     printf 'stage %s  %-70s success %6.2f %%  collisions %5.2f %%  crossing %4d (%5.1f %% recovered)\n' \
       "$number" "${sets[*]:-(config)}" "$success" "$collisions" "$crossing" "$among"
-    # Score: under the collision cap, success first; over it, collisions first.
-    local score
-    score=$(awk -v s="$success" -v c="$collisions" 'BEGIN { if (c <= 0.5) printf "1 %09.3f %09.3f", s, 100 - c;
-                                                           else printf "0 %09.3f %09.3f", 100 - c, s }')
-    if [ -z "$chosen_score" ] || [[ "$score" > "$chosen_score" ]]; then
-      chosen_score=$score
-      chosen=("${sets[@]}")
+    points+=("$success $collisions")
+    point_sets+=("${sets[*]}")
+  done
+  # The best success, then within 0.2 points of it the fewest collisions (ties: higher success, then earlier).
+  local best_success
+  best_success=$(printf '%s\n' "${points[@]}" | awk '{ if (NR == 1 || $1 > b) b = $1 } END { print b }')
+  local chosen_index=-1 chosen_collisions="" chosen_success=""
+  for i in "${!points[@]}"; do
+    read -r s c <<< "${points[i]}"
+    if awk -v s="$s" -v b="$best_success" 'BEGIN { exit !(s >= b - 0.2) }'; then
+      if [ -z "$chosen_collisions" ] ||
+         awk -v c="$c" -v k="$chosen_collisions" -v s="$s" -v t="$chosen_success" \
+             'BEGIN { exit !(c < k || (c == k && s > t)) }'; then
+        chosen_index=$i
+        chosen_collisions=$c
+        chosen_success=$s
+      fi
     fi
   done
+  read -ra chosen <<< "${point_sets[chosen_index]}"
   best=("${chosen[@]}")
   echo "stage $number chose: ${best[*]:-(config values)}"
 }
@@ -95,8 +108,8 @@ printf '%s\n' "${best[@]}" > "$out/chosen.txt"
 {
   echo "# Push-recovery tuning (training seeds 101-102)"
   echo
-  echo "Configuration: \`$config\`; grid: \`${grid[*]}\`. Selection: highest success rate with collision failures"
-  echo "<= 0.5 % of the trials (else fewest collisions), one stage at a time."
+  echo "Configuration: \`$config\`; grid: \`${grid[*]}\`. Selection, one stage at a time: the highest success rate;"
+  echo "within 0.2 points of it, the fewest trials with a leg collision."
   echo
   echo "| stage | settings | trials | success | collisions | crossing trials | recovered among crossing |"
   echo "|---|---|---|---|---|---|---|"

@@ -16,9 +16,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "firmware/control/locomotion_config.hpp"
 #include "firmware/control/mpc_handoff.hpp"
+#include "firmware/control/walk_command.hpp"
 #include "firmware/estimation/euler_zyx.hpp"
 #include "firmware/estimation/state_estimator.hpp"
 #include "firmware/gait/gait_scheduler.hpp"
@@ -65,6 +67,11 @@ struct LocomotionStatus {
   safety::SafetyState safety = safety::SafetyState::kRunning;
   safety::FaultReason fault = safety::FaultReason::kNone;
   std::int64_t swing_count = 0;
+  // Walking: the shaped body-frame command the reference integrates, and the reference's heading.
+  WalkCommand walk{};
+  WalkCommandStatus walk_status{};
+  double reference_yaw = 0.0;                         // rad
+  Eigen::Vector2d reference_position = Eigen::Vector2d::Zero();  // m, world
 };
 
 template <class Robot, int kMaxCollisionPairs = 4, int kMpcHorizon = mpc::kDefaultHorizon>
@@ -87,8 +94,21 @@ class BipedLocomotionController {
   const char* setConfig(const LocomotionConfig& config) { return applyConfig(config); }
   [[nodiscard]] const LocomotionConfig& config() const { return config_; }
 
-  // Operator commands (stand, step in place, walk, stop), taken on the next tick.
-  void command(const gait::GaitCommand& command) { pending_command_ = command; }
+  // Operator commands (stand, step in place, walk, stop), taken on the next tick. kWalk's velocity is the body-frame
+  // command (vx forward, vy left; yaw rate in GaitCommand::yaw_rate), held until the next command; the others
+  // end walking.
+  void command(const gait::GaitCommand& command) {
+    pending_command_ = command;
+    if (command.type == gait::CommandType::kWalk) {
+      walk_.setInput(WalkCommand{command.velocity.x(), command.velocity.y(), command.yaw_rate,
+                                 std::numeric_limits<double>::infinity()});
+    } else if (command.type != gait::CommandType::kNone) {
+      walk_.setInput(WalkCommand{0.0, 0.0, 0.0, -std::numeric_limits<double>::infinity()});
+    }
+  }
+  // A streamed velocity command (gamepad, pat-ctl walk --for): valid until its time on the controller clock, then
+  // the controller ramps to stepping in place. Does not start stepping by itself.
+  void setVelocityCommand(const WalkCommand& command) { walk_.setInput(command); }
   // Comparison runs: use this state instead of the estimator's on the next tick (e.g. the simulator's truth).
   void overrideState(const typename Robot::ConfigVector& q, const typename Robot::TangentVector& v) {
     override_q_ = q;
@@ -180,6 +200,8 @@ class BipedLocomotionController {
     status_.mpc_sequence = 0;
     status_.mpc_late_results = 0;
     reference_initialized_ = false;
+    walk_.reset();
+    reference_yaw_ = 0.0;
     ground_height_ = 0.0;
     was_in_contact_ = {true, true};
     swing_reference_active_ = {false, false};
@@ -208,17 +230,55 @@ class BipedLocomotionController {
     return estimate_used_;
   }
 
+  // The walking reference: the shaped command (only while stepping, after the weight shift) turns the heading and
+  // moves the position; both are held within the configured lead of the measured state, so a robot that cannot
+  // keep up is not asked to catch up with a reference that ran away.
+  void updateWalkReference(const gait::GaitState& gs, const Estimate& e) {
+    const double dt = config_.estimator.dt;
+    // Walking starts after the weight shift: until then the command waits (the shaper is not advanced, so its
+    // output starts from rest when stepping does).
+    const bool walking = gs.stepping && gs.phase != gait::PhaseKind::kWeightShift;
+    const WalkCommand& v = walking ? walk_.update(gs.time, dt) : walk_.output();
+    status_.walk = v;
+    status_.walk_status = walk_.status();
+    reference_yaw_ += dt * v.yaw_rate;
+    const double yaw_lead = std::remainder(reference_yaw_ - e.yaw, 2.0 * 3.14159265358979323846);
+    const double max_yaw_lead = config_.walk.max_reference_yaw_lead;
+    if (std::abs(yaw_lead) > max_yaw_lead) reference_yaw_ = e.yaw + std::copysign(max_yaw_lead, yaw_lead);
+    const double cy = std::cos(reference_yaw_);
+    const double sy = std::sin(reference_yaw_);
+    walk_velocity_world_ = Eigen::Vector2d(cy * v.vx - sy * v.vy, sy * v.vx + cy * v.vy);
+    reference_xy_ += dt * walk_velocity_world_;
+    // While walking, the reference may lead the robot along the command's direction by at most max_reference_lead
+    // (a robot that falls behind is not asked to catch up), but lag it by up to max_reference_lag (a robot that
+    // runs ahead is slowed down by the planner's position feedback: a symmetric limit would drag the reference
+    // along with it); across the direction, max_reference_lead. Stepping in place (and a push) keeps the fixed
+    // reference the robot returns to.
+    const double speed = walk_velocity_world_.norm();
+    if (speed > 0.0 || v.yaw_rate != 0.0) {
+      const Eigen::Vector2d along = speed > 0.0 ? Eigen::Vector2d(walk_velocity_world_ / speed) : Eigen::Vector2d(cy, sy);
+      const Eigen::Vector2d across(-along.y(), along.x());
+      const Eigen::Vector2d com = data_.com_position.template head<2>();
+      const Eigen::Vector2d d = reference_xy_ - com;
+      const double a = std::clamp(d.dot(along), -config_.walk.max_reference_lag, config_.walk.max_reference_lead);
+      const double b = std::clamp(d.dot(across), -config_.walk.max_reference_lead, config_.walk.max_reference_lead);
+      reference_xy_ = com + a * along + b * across;
+    }
+    status_.reference_yaw = reference_yaw_;
+    status_.reference_position = reference_xy_;
+  }
+
   // Lift-off starts a minimum-jerk swing toward a nominal footstep; mid-swing the TVR planner re-targets it.
   void updateSwings(const gait::GaitState& gs, double t, const Estimate& e) {
     if (!reference_initialized_) {
       reference_xy_ = data_.com_position.template head<2>();
+      reference_yaw_ = e.yaw;
       // The MPC's CoM height: the body-height command plus the CoM's current offset from the base.
       com_height_command_ = config_.body_height + (data_.com_position.z() - e.base_position.z());
       ground_height_ = 0.5 * (data_.foot_position[0].z() + data_.foot_position[1].z());
       reference_initialized_ = true;
     }
-    // The reference moves with the commanded velocity (stepping in place: it stays).
-    reference_xy_ += config_.estimator.dt * gs.commanded_velocity;
+    updateWalkReference(gs, e);
     for (int f = 0; f < kFeet; ++f) {
       const bool contact = gs.feet[f].in_contact;
       if (was_in_contact_[f] && !contact) {
@@ -227,10 +287,14 @@ class BipedLocomotionController {
         // Targets are foot-centre points: the ground is where the stance foot's centre is (one foot radius up),
         // not z = 0, or every swing ends by driving the foot a radius into the ground before the contact switch.
         ground_height_ = data_.foot_position[stance].z();
+        // Beside the stance foot at the nominal width and, walking, one step length (commanded velocity times the
+        // step duration) further: where the walking orbit puts the next foot. The mid-swing plan refines it; a
+        // target that ignored the step length would leave the second half of the swing to cover it.
         Eigen::Vector3d target = data_.foot_position[stance];
         const double heading = config_.tvr_heading_from_yaw ? e.yaw : 0.0;
         target.x() -= std::sin(heading) * side * config_.tvr.nominal_step_width;
         target.y() += std::cos(heading) * side * config_.tvr.nominal_step_width;
+        target.template head<2>() += gs.step_duration * walk_velocity_world_;
         target.z() = ground_height_;
         const Eigen::Vector3d liftoff = data_.foot_position[f];
         swing_[f].start(liftoff, target, t, gs.swing_duration);
@@ -260,7 +324,7 @@ class BipedLocomotionController {
       in.time_to_switch = gs.time_to_touchdown;
       in.step_duration = gs.step_duration;
       in.reference_position = reference_xy_;
-      in.commanded_velocity = gs.commanded_velocity;
+      in.commanded_velocity = walk_velocity_world_;
       // The stepping region (forward limits, crossing, keep-out) is a property of the legs, so it turns with the
       // body; a world-fixed region would let a yawed robot "cross" without knowing it.
       in.heading = config_.tvr_heading_from_yaw ? e.yaw : 0.0;
@@ -335,9 +399,10 @@ class BipedLocomotionController {
     // x/y carry no weight in the MPC (foot placement steers the CoM), but the reference CoM is where the lever
     // arms are linearised: the current CoM is a far better point than a fixed one the body sways +-10 cm about.
     c.position = config_.mpc_reference_at_com ? Eigen::Vector2d(data_.com_position.template head<2>()) : reference_xy_;
-    c.velocity = gs.commanded_velocity;
+    c.velocity = walk_velocity_world_;
     c.height = com_height_command_;
-    c.yaw = 0.0;
+    c.yaw = reference_yaw_;
+    c.yaw_rate = status_.walk.yaw_rate;
     mpc::MpcFootholds& footholds = r.footholds;
     footholds.num_planned = {0, 0};  // (planned entries past num_planned are never read)
     for (int f = 0; f < kFeet; ++f) {
@@ -401,8 +466,9 @@ class BipedLocomotionController {
       }
     }
     if (load_sum > 0.0) support /= load_sum;
-    // Body orientation: upright, zero yaw.
-    c.body_orientation.rotation.setIdentity();
+    // Body orientation: upright, at the reference heading, turning with the commanded yaw rate.
+    c.body_orientation.rotation = Eigen::AngleAxisd(reference_yaw_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    c.body_orientation.angular_velocity = Eigen::Vector3d(0.0, 0.0, status_.walk.yaw_rate);
     // Body position: the height is servoed; horizontally the base follows the pendulum about the support point
     // (feed-forward g/h (x - p)), because a point-foot stance cannot hold it elsewhere - foot placement steers it.
     const double h = std::max(0.1, data_.com_position.z());
@@ -548,6 +614,9 @@ class BipedLocomotionController {
   std::array<double, kJoints> joint_reference_q_{};
   std::array<double, kJoints> joint_reference_qd_{};
   Eigen::Vector2d reference_xy_ = Eigen::Vector2d::Zero();
+  double reference_yaw_ = 0.0;                                  // rad, the walking reference's heading
+  WalkCommandShaper walk_{};
+  Eigen::Vector2d walk_velocity_world_ = Eigen::Vector2d::Zero();  // m/s, the shaped command in the world frame
   // The weight shift before the first step (its path is planned on its first tick).
   static constexpr double kWeightShiftPathFraction = 0.6;
   bool weight_shift_active_ = false;
@@ -650,6 +719,7 @@ const char* BipedLocomotionController<Robot, kMaxCollisionPairs, kMpcHorizon>::a
       !std::isfinite(c.tvr_replan_velocity_error) || !std::isfinite(c.tvr_replan_min_time)) {
     return "tvr replan_velocity_error and replan_min_time must be finite and >= 0";
   }
+  if (const char* e = validate(c.walk)) return e;
   if (c.mpc_period_ticks < 1) return "mpc_period_ticks must be >= 1";
   // One request in flight at a time: a result must be due before the next request is posted.
   if (c.mpc_latency_ticks < 0 || c.mpc_latency_ticks >= c.mpc_period_ticks) {
@@ -673,6 +743,8 @@ const char* BipedLocomotionController<Robot, kMaxCollisionPairs, kMpcHorizon>::a
   wbc_.setConfig(c.wbc);
   mpc_.setParameters(c.mpc, c.srb);
   estimator_.setSettings(c.estimator);
+  walk_.setLimits(c.walk);
+  walk_.reset();
   supervisor_.setLimits(c.safety);
   std::array<double, kJoints> velocity_limits{};
   for (int j = 0; j < kJoints; ++j) {

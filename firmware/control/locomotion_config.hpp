@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "firmware/control/walk_command.hpp"
 #include "firmware/estimation/state_estimator.hpp"
 #include "firmware/gait/gait_types.hpp"
 #include "firmware/mpc/convex_mpc.hpp"
@@ -42,6 +43,9 @@ struct LocomotionConfig {
   // when they differ by more than the threshold, until tvr_replan_min_time before touchdown.
   double tvr_replan_velocity_error = 0.0;  // m/s; 0: plan once per swing
   double tvr_replan_min_time = 0.05;       // s; no replanning closer than this to touchdown
+  // Walking: the operator's body-frame velocity command (vx forward, vy left, yaw rate) is limited, rate-limited
+  // and timed out (WalkCommandLimits), then integrated into the reference the planner and the MPC track.
+  WalkCommandLimits walk{};
   wbc::WbcConfig wbc{};
   estimation::EstimatorSettings estimator{};
   safety::SafetyLimits safety{};

@@ -287,17 +287,27 @@ void ConvexMpc<kHorizon>::buildModel(const SrbState& state, const MpcCommand& co
   x0_.template segment<3>(6) = state.angular_velocity;
   x0_.template segment<3>(9) = state.linear_velocity;
 
-  // Reference: yaw unwrapped next to the current yaw, constant velocity from the commanded position.
+  // Reference: yaw unwrapped next to the current yaw, turning at the yaw rate; the velocity turns with it (a body-
+  // frame command held over the horizon), v(t) = Rz(w t) v0, and the position is its exact integral
+  // p(t) = p0 + [[S, -C], [C, S]] v0 with S = sin(w t) / w, C = (1 - cos(w t)) / w (S = t, C = 0 without turning).
   const double yaw_error = std::remainder(command.yaw - yaw, 2.0 * 3.14159265358979323846);
+  const double w = command.yaw_rate;
   for (int k = 0; k <= n_; ++k) {
     const double t = dt * k;
     StateVector& r = ref_[static_cast<std::size_t>(k)];
     r.setZero();
-    r(2) = yaw + yaw_error + command.yaw_rate * t;
-    r.template segment<2>(3) = command.position + command.velocity * t;
+    r(2) = yaw + yaw_error + w * t;
+    const double c = std::cos(w * t);
+    const double s = std::sin(w * t);
+    const double integral_s = w == 0.0 ? t : s / w;
+    const double integral_c = w == 0.0 ? 0.0 : (1.0 - c) / w;
+    const Eigen::Vector2d& v0 = command.velocity;
+    r(3) = command.position.x() + integral_s * v0.x() - integral_c * v0.y();
+    r(4) = command.position.y() + integral_c * v0.x() + integral_s * v0.y();
     r(5) = command.height;
-    r(8) = command.yaw_rate;
-    r.template segment<2>(9) = command.velocity;
+    r(8) = w;
+    r(9) = c * v0.x() - s * v0.y();
+    r(10) = s * v0.x() + c * v0.y();
   }
 
   int num_vars = 0;

@@ -33,7 +33,7 @@ struct SrbState {
 // at the commanded yaw.
 struct MpcCommand {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // m, world (x, y) of the reference at the current tick
-  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // m/s, world
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // m/s, world, now; turns with yaw_rate over the horizon
   double height = 0.40;                                // m, CoM height above the ground (z = 0)
   double yaw = 0.0;                                    // rad
   double yaw_rate = 0.0;                               // rad/s

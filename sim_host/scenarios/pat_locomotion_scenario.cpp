@@ -95,7 +95,10 @@ const char* toString(PushStrategy strategy) {
 }
 
 LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& o) {
-  if (o.scenario != "step" && o.scenario != "push") throw std::runtime_error("unknown scenario '" + o.scenario + "'");
+  if (o.scenario != "step" && o.scenario != "push" && o.scenario != "walk") {
+    throw std::runtime_error("unknown scenario '" + o.scenario + "'");
+  }
+  if (o.scenario == "walk" && o.walk_profile.empty()) throw std::runtime_error("walk: no velocity command given");
   const std::string config_path = o.config_path.empty() ? std::string(RMPWBC_DEFAULT_CONFIG) : o.config_path;
   control::LocomotionConfig config = o.config ? *o.config : control::loadLocomotionConfig(config_path);
   if (o.scenario == "push") {
@@ -126,6 +129,8 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   std::optional<std::uint64_t> collisions_at_fall;  // leg collisions begun until the fall, and their deepest
   double penetration_at_fall = 0.0;
   bool commanded = false;
+  std::size_t next_setpoint = 0;  // the walk profile's next command to give
+  double walk_start = -1.0;       // the first lift-off: walking can begin
   Pat::Data truth{};
   std::optional<StepReportRecorder> steps;
   if (o.record_steps) steps.emplace(config);
@@ -135,6 +140,11 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
     if (!commanded && s.time() >= o.step_start) {
       controller->command({gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
       commanded = true;
+    }
+    // The operator's walk commands, each from its time on (after the step command).
+    while (commanded && next_setpoint < o.walk_profile.size() && s.time() >= o.walk_profile[next_setpoint].time) {
+      const WalkSetpoint& w = o.walk_profile[next_setpoint++];
+      controller->command({gait::CommandType::kWalk, Eigen::Vector2d(w.vx, w.vy), w.yaw_rate});
     }
     const auto& st = controller->status();
     Pat::updateKinematics(truth, s.q(), s.v());
@@ -157,6 +167,7 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
     }
     std::array<bool, 2> touchdown{false, false};
     for (int f = 0; f < 2; ++f) {
+      if (walk_start < 0.0 && was_contact[f] && !st.in_contact[f]) walk_start = s.time();
       touchdown[f] = !was_contact[f] && st.in_contact[f];
       // Touchdowns are the gait's while it steps: after a safety stop the damped legs fold wherever they fall,
       // which is neither a planned footstep nor a crossing step.
@@ -171,6 +182,10 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
         const double left_y = f == 0 ? td.y : truth.foot_position[0].y();
         const double right_y = f == 1 ? td.y : truth.foot_position[1].y();
         td.crossed = left_y < right_y;
+        if (!o.walk_profile.empty()) {
+          Pat::computeCenterOfMass(truth);
+          r.touchdown_poses.push_back({s.time(), truth.com_position.head<2>(), yaw});
+        }
         r.crossing_steps += td.crossed ? 1 : 0;
         r.max_touchdown_error = std::max(r.max_touchdown_error, std::hypot(td.x - td.target_x, td.y - td.target_y));
         r.touchdowns.push_back(td);
@@ -321,6 +336,7 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   });
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (steps) r.steps = steps->steps();
+  if (!o.walk_profile.empty()) r.tracking = measureVelocityTracking(r.touchdown_poses, o.walk_profile, walk_start);
   if (r.tracking_ticks == 0) {
     r.max_height_error = std::numeric_limits<double>::quiet_NaN();
     r.max_yaw = std::numeric_limits<double>::quiet_NaN();
@@ -341,6 +357,38 @@ LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& 
   }
   return r;
 }
+
+namespace {
+
+// <base>.csv (one row per gait cycle) and <base>.svg (commanded vs achieved vx, vy, yaw rate).
+void writeVelocityTracking(const VelocityTracking& tracking, const std::string& base) {
+  std::FILE* out = std::fopen((base + ".csv").c_str(), "w");
+  if (out == nullptr) throw std::runtime_error("cannot write " + base + ".csv");
+  std::fprintf(out, "start_s,end_s,commanded_vx_mps,commanded_vy_mps,commanded_yaw_rate_radps,achieved_vx_mps,"
+                    "achieved_vy_mps,achieved_yaw_rate_radps,counted\n");
+  for (const VelocityCycle& c : tracking.cycles) {
+    std::fprintf(out, "%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d\n", c.start, c.end, c.commanded.x(),
+                 c.commanded.y(), c.commanded.z(), c.achieved.x(), c.achieved.y(), c.achieved.z(), c.counted ? 1 : 0);
+  }
+  if (std::fclose(out) != 0) throw std::runtime_error("cannot write " + base + ".csv");
+  PlotFigure f;
+  f.title = "Pat walk: commanded vs achieved velocity (per gait cycle, true CoM, heading frame)";
+  const char* names[3] = {"forward vx [m/s]", "lateral vy [m/s]", "yaw rate [rad/s]"};
+  for (int a = 0; a < 3; ++a) {
+    PlotSeries commanded{"commanded", {}, {}, "#000000"}, achieved{"achieved", {}, {}, "#1f77b4"};
+    for (const VelocityCycle& c : tracking.cycles) {
+      const double t = c.end;
+      commanded.x.push_back(t);
+      commanded.y.push_back(c.commanded[a]);
+      achieved.x.push_back(t);
+      achieved.y.push_back(c.achieved[a]);
+    }
+    f.panels.push_back(PlotPanel{names[a], {commanded, achieved}, {}});
+  }
+  writeSvg(f, base + ".svg");
+}
+
+}  // namespace
 
 void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const LocomotionScenarioResult& r,
                             const std::string& folder) {
@@ -370,6 +418,14 @@ void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const Locomotion
     j.set("push_start_s", o.push_start);
     j.set("push_duration_s", o.push_duration);
   }
+  if (!o.walk_profile.empty()) {
+    j.set("walk_setpoints", static_cast<long long>(o.walk_profile.size()));
+    j.set("velocity_cycles_counted", static_cast<long long>(r.tracking.counted));
+    j.set("velocity_error_rms_mps", r.tracking.linear_rms);
+    j.set("yaw_rate_error_rms_radps", r.tracking.yaw_rate_rms);
+    j.set("velocity_error_max_mps", r.tracking.max_linear_error);
+    j.set("yaw_rate_error_max_radps", r.tracking.max_yaw_rate_error);
+  }
   j.set("success", r.success());
   j.set("fallen", r.fallen);
   j.set("fall_time_s", r.fall_time);
@@ -389,6 +445,7 @@ void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const Locomotion
   j.set("real_time_factor", r.real_time_factor);
   j.write(base + ".json");
 
+  if (!o.walk_profile.empty()) writeVelocityTracking(r.tracking, base + "_velocity");
   if (r.table.rowCount() == 0) return;
   const std::size_t ct = r.table.column("t");
   auto series = [&](const std::string& label, const std::string& column, const char* color) {

@@ -1,6 +1,7 @@
 // Pat's locomotion scenarios under the full controller (firmware/control/biped_locomotion_controller.hpp), through
 // the HAL MotorBus and the emulated MIT-mode motors on the in-process CAN bus:
 //   step: stepping in place for the duration;
+//   walk: stepping with a velocity command (constant, or a scripted course: walk_profile.hpp);
 //   push: stepping in place with one push on the base (the paper's Fig. 4 experiment), under a strategy:
 //         baseline     - conservative stepping region (no leg crossing), collision RMPs on;
 //         proposed     - extended stepping region (leg crossing allowed), collision RMPs on (the paper's);
@@ -16,6 +17,8 @@
 #include "firmware/control/locomotion_config.hpp"
 #include "sim_host/scenarios/pat_run_frame.hpp"
 #include "sim_host/scenarios/pat_step_report.hpp"
+#include "sim_host/scenarios/pat_velocity_tracking.hpp"
+#include "sim_host/scenarios/walk_profile.hpp"
 #include "sim_host/scenarios/pat_stepping_setup.hpp"
 #include "sim_host/simulation/run_recorder.hpp"
 
@@ -25,7 +28,7 @@ enum class PushStrategy { kBaseline, kProposed, kNoAvoidance };
 const char* toString(PushStrategy strategy);
 
 struct LocomotionScenarioOptions {
-  std::string scenario = "step";              // "step" or "push"
+  std::string scenario = "step";              // "step", "walk" or "push"
   double duration = 10.0;                     // s
   std::uint64_t seed = 1;
   std::string config_path;                    // empty: the source tree's sim_host/config/pat.cfg
@@ -57,6 +60,9 @@ struct LocomotionScenarioOptions {
   double time_after_fall = 0.5;
   // One record per swing in result.steps (pat_step_report.hpp): plans, footholds, margins. Off for sweeps.
   bool record_steps = false;
+  // walk: the operator's velocity commands over time (pat-sim walk --vx/--vy/--yaw-rate is one setpoint at 0 s).
+  // Also with "push": a push while walking (the sweep's walking pushes).
+  WalkProfile walk_profile;
 };
 
 struct Touchdown {
@@ -92,6 +98,8 @@ struct LocomotionScenarioResult {
   RunRecorder table;                  // one row per control tick (columns and units: locomotionColumns())
   std::vector<PatRunFrame> frames;    // one per control tick, if options.record_frames
   std::vector<StepRecord> steps;      // one per swing, if options.record_steps
+  std::vector<TouchdownPose> touchdown_poses;  // the true CoM and yaw at each touchdown (walk_profile given)
+  VelocityTracking tracking;          // commanded vs achieved velocity per gait cycle (walk_profile given)
   [[nodiscard]] bool success() const { return !fallen && !safety_stop && self_collisions == 0; }
 };
 

@@ -9,6 +9,7 @@
 namespace rmpwbc::sim::cli {
 
 Command addStepCommand(CLI::App& root);
+Command addWalkCommand(CLI::App& root);
 Command addPushCommand(CLI::App& root);
 Command addStandCommand(CLI::App& root);
 Command addSweepCommand(CLI::App& root);

@@ -61,6 +61,12 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
   }
   if (r.fallen) std::printf("  fell (base below 0.25 m) at %.3f s\n", r.fall_time);
   if (r.safety_stop) std::printf("  safety stop at %.3f s: %s\n", r.safety_time, r.safety_reason.c_str());
+  if (!lo.walk_profile.empty()) {
+    std::printf("  velocity tracking over %d gait cycles (2 s after each command): error RMS %.3f m/s (max %.3f), "
+                "yaw rate %.3f rad/s (max %.3f)\n",
+                r.tracking.counted, r.tracking.linear_rms, r.tracking.max_linear_error, r.tracking.yaw_rate_rms,
+                r.tracking.max_yaw_rate_error);
+  }
   std::printf("  touchdowns %zu (crossing steps %d), max touchdown error %.3f m\n", r.touchdowns.size(),
               r.crossing_steps, r.max_touchdown_error);
   if (std::isnan(r.max_height_error)) {

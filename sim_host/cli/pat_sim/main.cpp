@@ -6,6 +6,6 @@ int main(int argc, char** argv) {
   using namespace rmpwbc::sim::cli;
   return runCommandLine("pat-sim", "Pat's simulation scenarios (ODE world, emulated MIT-mode motors, the firmware's "
                                    "controller)",
-                        {addStepCommand, addPushCommand, addStandCommand, addHilCommand, addSweepCommand, addSweepMergeCommand,
+                        {addStepCommand, addWalkCommand, addPushCommand, addStandCommand, addHilCommand, addSweepCommand, addSweepMergeCommand,
                          addFaultsCommand, addViewCommand}, argc, argv);
 }

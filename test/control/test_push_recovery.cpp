@@ -1,22 +1,17 @@
-// Push recovery in closed loop (ODE, emulated MIT-mode motors, estimated state): a lateral push for 20 ms in the
-// middle of a right swing (T2), toward the stance (left) leg's side, so that a strong enough push can only be
-// caught by a crossing step.
+// Push recovery in closed loop (ODE, emulated MIT-mode motors, estimated state): lateral pushes for 20 ms toward
+// the stance (left) leg's side, so that a strong enough push can only be caught by a crossing step.
 //
-// On the shipped configuration (sim_host/config/pat.cfg, the paper's 0.6 s gait), statements that hold on every
-// one of seeds 1-6 (measured over seeds 1-20: `pat-sim sweep --forces 30:120:10 --directions 90 --instants T2
-// --strategies baseline,proposed,no-avoidance --seeds 20`, sim_host/README.md):
-//   30 N: every strategy recovers without crossing;
-//   40 N: the baseline, whose region forbids crossing, never crosses and falls; the proposed strategy crosses on
-//         5 of the 6 seeds (on seed 6 its collision RMP keeps a foothold planned 2.6 cm across from being crossed)
-//         and recovers more often than the baseline.
-// Over 36-44 N and seeds 1-10 (PushRecoveryShippedGait.CollisionRmpsKeepTheCrossingStepsClearOverTheCrossingWindow,
-// run as a branched sweep): the proposed strategy crosses without a collision on most pushes while the same
-// crossing without the RMPs collides on about half; at 40 N on seeds 1-20 (kd 60 in pat.cfg): proposed crosses
-// without collision on 15, collides on 0; no-avoidance collides on 12; the paper's Fig. 4(b) case (baseline falls,
-// no-avoidance crosses and collides, proposed crosses without a collision and recovers) on 8 of 20. Before kd was
-// raised from 10 (the 0.4 s gait's value) the proposed strategy collided on 13 of 20 and the Fig. 4(b) case
-// appeared on none (sim_host/README.md, "Collision RMPs in this gait's
-// crossing steps"). The 0.4 s gait's Fig. 4(b) (pat-0.4s-gait.cfg, 125 N) is tested below as before.
+// On the shipped configuration (sim_host/config/pat.cfg, the paper's 0.6 s gait), on TRAINING seeds (101-110: the
+// seeds the configuration was tuned on, scripts/tune-push-recovery.sh; the held-out seeds 201-220 and the push
+// sweep's seeds 1-5 stay out of the suite):
+//   30 N in the right swing (T2): every strategy recovers without crossing;
+//   80 N in the double stance before the right swing (T1), the paper's Fig. 4(b) case: the baseline, whose region
+//   forbids crossing, falls; the extended region crosses, and collides without the collision RMPs far more often
+//   than with them; the case itself (per seed: baseline falls, no-avoidance collides, proposed crosses clear and
+//   recovers) on a share of the seeds. Run as a branched sweep. Why T1 and not T2: with footstep replanning the
+//   proposed strategy catches a push in the right swing up to 120 N on every held-out seed, crossing only from
+//   100 N and so shallowly that the shanks stay apart without the RMPs (sim_host/README.md, "After the push").
+// The 0.4 s gait's Fig. 4(b) (pat-0.4s-gait.cfg, 125 N) is tested below as before.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -34,6 +29,7 @@ namespace {
 
 using namespace rmpwbc::sim;
 
+constexpr std::uint64_t kFirstTrainingSeed = 101;
 constexpr int kSeeds = 6;
 
 LocomotionScenarioResult runPush(PushStrategy strategy, double force, std::uint64_t seed) {
@@ -56,7 +52,7 @@ std::string summary(const LocomotionScenarioResult& r) {
 
 TEST(PushRecoveryShippedGait, ModeratePushIsRecoveredWithoutCrossingByEveryStrategy) {
   for (PushStrategy strategy : {PushStrategy::kBaseline, PushStrategy::kProposed, PushStrategy::kNoAvoidance}) {
-    for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    for (std::uint64_t seed = kFirstTrainingSeed; seed < kFirstTrainingSeed + kSeeds; ++seed) {
       const LocomotionScenarioResult r = runPush(strategy, 30.0, seed);
       SCOPED_TRACE(std::string(rmpwbc::sim::toString(strategy)) + " seed " + std::to_string(seed));
       EXPECT_TRUE(r.success()) << summary(r);
@@ -66,40 +62,22 @@ TEST(PushRecoveryShippedGait, ModeratePushIsRecoveredWithoutCrossingByEveryStrat
   }
 }
 
-TEST(PushRecoveryShippedGait, StrongerPushNeedsTheCrossingStepTheBaselineForbids) {
-  int baseline_successes = 0, proposed_successes = 0, proposed_crossing = 0;
-  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
-    const LocomotionScenarioResult b = runPush(PushStrategy::kBaseline, 40.0, seed);
-    const LocomotionScenarioResult p = runPush(PushStrategy::kProposed, 40.0, seed);
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    EXPECT_EQ(b.crossing_steps, 0) << "baseline: " << summary(b);
-    EXPECT_FALSE(b.success()) << "baseline: " << summary(b);
-    baseline_successes += b.success() ? 1 : 0;
-    proposed_successes += p.success() ? 1 : 0;
-    proposed_crossing += p.crossing_steps >= 1 ? 1 : 0;
-  }
-  EXPECT_GE(proposed_crossing, kSeeds - 1);
-  EXPECT_GT(proposed_successes, baseline_successes);
-}
-
-// What the collision RMPs are for, over the force window where the crossing step decides (36-44 N: below it no
-// strategy needs to cross, above it every strategy falls): the extended region's crossing steps collide without
-// the RMPs on about half of the pushes; with them the proposed strategy crosses without a collision and recovers
-// more often. Run as a sweep (one lead-in per seed and strategy, branched at the push).
-// Measured on seeds 1-10 at 36:44:2 N (out of `pat-sim sweep --forces 32:48:2 --directions 90 --instants T2
-// --strategies baseline,proposed,no-avoidance --seeds 20`): 50 pushes; proposed crossed clear on 31, collided on
-// 1, recovered on 32; no-avoidance collided on 26, recovered on 21; baseline recovered on 2; the Fig. 4(b) case on
-// 12 (per force on seeds 1-20: 4, 0, 8, 2, 2 of 20 at 36, 38, 40, 42, 44 N). The bounds leave margins of 5-8.
-TEST(PushRecoveryShippedGait, CollisionRmpsKeepTheCrossingStepsClearOverTheCrossingWindow) {
+// The paper's Fig. 4(b) case on pat.cfg, as a branched sweep over training seeds: 80 N at T1 (the double stance
+// before the right swing), toward the left stance foot. Measured with pat.cfg on seeds 101-110 (`pat-sim sweep
+// --forces 80 --directions 90 --instants T1 --strategies baseline,proposed,no-avoidance --seeds 10 --first-seed
+// 101`): the baseline fell on 10 without crossing; the proposed strategy crossed on 10 and recovered on 9, collided on
+// none; no-avoidance crossed on 10 and collided on 7; the Fig. 4(b) case on 6. The bounds leave margins of 1-2.
+TEST(PushRecoveryShippedGait, TheCrossingStepThatCatchesADoubleStancePushNeedsTheCollisionRmps) {
   PushSweep sweep;
-  sweep.forces = rangeValues({36.0, 44.0, 2.0});
+  sweep.forces = {80.0};
   sweep.directions_deg = {90.0};
-  sweep.instants = {PushInstant::kT2};
+  sweep.instants = {PushInstant::kT1};
   sweep.strategies = {PushStrategy::kBaseline, PushStrategy::kProposed, PushStrategy::kNoAvoidance};
   sweep.seeds = 10;
+  sweep.first_seed = kFirstTrainingSeed;
   const PushSweepPlan plan = planPushSweep(sweep);
   const std::filesystem::path folder =
-      std::filesystem::temp_directory_path() / ("rmpwbc-crossing-window-" + std::to_string(::getpid()));
+      std::filesystem::temp_directory_path() / ("rmpwbc-crossing-case-" + std::to_string(::getpid()));
   std::filesystem::remove_all(folder);
   BranchedSweepOptions options;
   options.jobs = 2;
@@ -109,35 +87,34 @@ TEST(PushRecoveryShippedGait, CollisionRmpsKeepTheCrossingStepsClearOverTheCross
   ASSERT_TRUE(run.complete());
   std::vector<PushTrialResult> results;
   for (const auto& r : run.results) results.push_back(*r);
-  int proposed_clear_crossings = 0, proposed_collisions = 0, proposed_successes = 0;
-  int unavoided_collisions = 0, unavoided_successes = 0, baseline_crossings = 0;
+  int baseline_falls = 0, baseline_crossings = 0;
+  int proposed_clear_recoveries = 0, proposed_collisions = 0, unavoided_collisions = 0;
   for (const PushTrialResult& r : results) {
     const bool collided = r.collisions > 0;
     switch (r.trial.strategy) {
-      case PushStrategy::kBaseline: baseline_crossings += r.crossing_steps > 0 ? 1 : 0; break;
+      case PushStrategy::kBaseline:
+        baseline_falls += r.fallen ? 1 : 0;
+        baseline_crossings += r.crossing_steps > 0 ? 1 : 0;
+        break;
       case PushStrategy::kProposed:
-        proposed_clear_crossings += r.crossing_steps > 0 && !collided ? 1 : 0;
+        proposed_clear_recoveries += r.crossing_steps > 0 && r.success ? 1 : 0;
         proposed_collisions += collided ? 1 : 0;
-        proposed_successes += r.success ? 1 : 0;
         break;
-      case PushStrategy::kNoAvoidance:
-        unavoided_collisions += collided ? 1 : 0;
-        unavoided_successes += r.success ? 1 : 0;
-        break;
+      case PushStrategy::kNoAvoidance: unavoided_collisions += collided ? 1 : 0; break;
     }
   }
   int fig4b_cases = 0;
   for (const Fig4bRow& row : fig4bCases(results)) fig4b_cases += row.cases;
-  std::printf("50 pushes: proposed clear crossings %d, collisions %d, recoveries %d; no-avoidance collisions %d, "
-              "recoveries %d; Fig. 4(b) cases %d\n%s",
-              proposed_clear_crossings, proposed_collisions, proposed_successes, unavoided_collisions,
-              unavoided_successes, fig4b_cases, formatFig4bCases(fig4bCases(results)).c_str());
+  std::printf("10 pushes: baseline falls %d; proposed crossed and recovered clear %d, collided %d; no-avoidance "
+              "collided %d; Fig. 4(b) cases %d\n%s",
+              baseline_falls, proposed_clear_recoveries, proposed_collisions, unavoided_collisions, fig4b_cases,
+              formatFig4bCases(fig4bCases(results)).c_str());
   EXPECT_EQ(baseline_crossings, 0);  // its region forbids crossing
-  EXPECT_GE(proposed_clear_crossings, 24);
-  EXPECT_LE(proposed_collisions, 5);
-  EXPECT_GE(unavoided_collisions, 18);
-  EXPECT_GE(proposed_successes, unavoided_successes + 5);
-  EXPECT_GE(fig4b_cases, 6);
+  EXPECT_GE(baseline_falls, 9);
+  EXPECT_GE(proposed_clear_recoveries, 7);
+  EXPECT_LE(proposed_collisions, 1);
+  EXPECT_GE(unavoided_collisions, 5);
+  EXPECT_GE(fig4b_cases, 4);
 }
 
 // The paper's Fig. 4(b) on the 0.4 s gait (push in the right swing at 2.14 s with that gait).

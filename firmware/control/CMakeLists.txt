@@ -21,3 +21,8 @@ target_link_libraries(rmpwbc_pat_locomotion PUBLIC rmpwbc::locomotion rmpwbc::mo
 add_library(rmpwbc_locomotion_config STATIC locomotion_config_file.cpp)
 add_library(rmpwbc::locomotion_config ALIAS rmpwbc_locomotion_config)
 target_link_libraries(rmpwbc_locomotion_config PUBLIC rmpwbc::locomotion rmpwbc::config)
+
+# The operator's walking command shaped for the controller (deadband, limits, timeout, rate limit): pure, per tick.
+add_library(rmpwbc_velocity_command STATIC velocity_command.cpp)
+add_library(rmpwbc::velocity_command ALIAS rmpwbc_velocity_command)
+target_link_libraries(rmpwbc_velocity_command PUBLIC rmpwbc_options)

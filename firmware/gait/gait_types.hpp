@@ -105,6 +105,7 @@ enum class CommandType : std::uint8_t {
 struct GaitCommand {
   CommandType type = CommandType::kNone;
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // m/s, world frame (x, y); used by kWalk only
+  double yaw_rate = 0.0; // rad/s, kWalk only
 };
 
 // One foot's contact information at one instant.

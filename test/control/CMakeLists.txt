@@ -47,3 +47,5 @@ rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwb
 # Development probe (not a test): the shank collision RMP's terms in a push's crossing step; see crossing_probe.cpp.
 add_executable(crossing_probe crossing_probe.cpp)
 target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::push_recovery rmpwbc::sim)
+# The walking command's shaper: clamp, deadband, timeout, rate limit, rejected input, bit-identical repeated runs.
+rmpwbc_add_test(test_velocity_command SOURCES test_velocity_command.cpp LIBS rmpwbc::velocity_command LABELS control)

@@ -9,3 +9,7 @@ rmpwbc_add_test(test_candump_log SOURCES test_candump_log.cpp LIBS rmpwbc::hal_c
                 LABELS hal)
 rmpwbc_add_test(test_process_transports SOURCES test_process_transports.cpp
                 LIBS rmpwbc::hal_unixcan rmpwbc::hal_imu rmpwbc::hal_mocap rmpwbc::hal_rt LABELS hal)
+# The gamepad reader (hal/gamepad/): event streams, garbage and resynchronisation, pipes and socketpairs as pads,
+# a flood in bounded polls, discovery.
+rmpwbc_add_test(test_gamepad SOURCES test_gamepad_stream.cpp test_gamepad_reader.cpp LIBS rmpwbc::hal_gamepad
+                LABELS hal)

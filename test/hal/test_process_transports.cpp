@@ -1,5 +1,5 @@
 // The transports between processes: CAN frames over a UNIX SOCK_SEQPACKET socket, the lockstep batch exchange,
-// the lock-free ring, the IMU on a pseudo-terminal and motion capture over loopback UDP.
+// the lock-free ring and the latest-value mailbox, the IMU on a pseudo-terminal and motion capture over loopback UDP.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -10,6 +10,7 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <array>
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "hal/imu/serial_imu_port.hpp"
 #include "hal/mocap/mocap_packet.hpp"
 #include "hal/mocap/udp_mocap_port.hpp"
+#include "hal/rt/latest_value_mailbox.hpp"
 #include "hal/rt/spsc_ring.hpp"
 #include "hal/unixcan/unix_can_transport.hpp"
 #include "test/support/allocation_counter.hpp"
@@ -144,6 +146,47 @@ TEST(SpscRing, ValuesCrossThreadsInOrderAndAFullRingDropsAndCounts) {
   EXPECT_TRUE(tiny.push(2));
   EXPECT_FALSE(tiny.push(3));
   EXPECT_EQ(tiny.dropped(), 1u);
+}
+
+// The gamepad's hand-off: a writer thread publishes 200,000 values whose fields must agree; the reader sees only
+// whole values, never an older one after a newer, and the last one it takes is the last written.
+TEST(LatestValueMailbox, ValuesCrossThreadsWholeAndNeverGoBack) {
+  struct Value {
+    std::uint64_t n = 0;
+    std::uint64_t twice = 0;
+    std::array<std::uint64_t, 8> copies{};
+  };
+  rt::LatestValueMailbox<Value> box;
+  EXPECT_FALSE(box.take());
+  EXPECT_EQ(box.latest().n, 0u);
+  constexpr std::uint64_t kCount = 200000;
+  std::thread writer([&] {
+    for (std::uint64_t i = 1; i <= kCount; ++i) {
+      Value v;
+      v.n = i;
+      v.twice = 2 * i;
+      v.copies.fill(i);
+      box.write(v);
+    }
+  });
+  std::uint64_t last = 0, takes = 0;
+  bool whole = true, monotonic = true;
+  while (last < kCount) {
+    if (!box.take()) continue;
+    const Value& v = box.latest();
+    ++takes;
+    whole = whole && v.twice == 2 * v.n;
+    for (std::uint64_t c : v.copies) whole = whole && c == v.n;
+    monotonic = monotonic && v.n > last;
+    last = v.n;
+  }
+  writer.join();
+  EXPECT_TRUE(whole);
+  EXPECT_TRUE(monotonic);
+  EXPECT_EQ(last, kCount);
+  EXPECT_FALSE(box.take());  // nothing newer
+  EXPECT_EQ(box.writes(), kCount);
+  EXPECT_GE(takes, 1u);
 }
 
 TEST(SerialImuPort, ReadsMipPacketsFromAPseudoTerminalAndRejectsGarbage) {

@@ -12,6 +12,7 @@ namespace rmpwbc::app {
 
 struct GamepadSnapshot {
   std::uint64_t sequence = 0;    // publications: advances at least every 10 ms while the reader runs
+  std::int64_t published_ns = 0; // CLOCK_MONOTONIC of this publication: the control thread ages it
   std::uint32_t connection = 0;  // devices attached so far: a new number is a new device
   bool connected = false;
   std::array<double, kGamepadAxes> axes{};  // vx, vy, wz axes normalised to [-1, 1], before invert and scale

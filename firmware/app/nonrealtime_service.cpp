@@ -11,6 +11,9 @@
 #include <cstring>
 #include <sstream>
 
+#include "firmware/app/gamepad_teleop.hpp"
+#include "firmware/app/velocity_command_source.hpp"
+#include "firmware/control/velocity_command.hpp"
 #include "firmware/safety/safety_supervisor.hpp"
 
 namespace rmpwbc::app {
@@ -19,6 +22,20 @@ namespace {
 const char* yesNo(bool b) { return b ? "yes" : "no"; }
 
 double us(std::int64_t ns) { return 1e-3 * static_cast<double>(ns); }
+
+// One word per pad state for the CSV (the status says it in a sentence).
+const char* padStateWord(TeleopState s) {
+  switch (s) {
+    case TeleopState::kNotConfigured: return "none";
+    case TeleopState::kAbsent: return "absent";
+    case TeleopState::kReleased: return "released";
+    case TeleopState::kRearm: return "rearm";
+    case TeleopState::kCommanding: return "commanding";
+    case TeleopState::kStale: return "stale";
+    case TeleopState::kSilent: return "silent";
+  }
+  return "unknown";
+}
 
 }  // namespace
 
@@ -139,7 +156,7 @@ void NonRealtimeService::handleRequest(const std::string& request, std::string& 
   OperatorMessage message;
   std::string error;
   if (!parseOperatorCommand(request, message, error)) {
-    reply = "error: " + error + " (commands: status, hold, step, stop, damp, off, zero <joint>, result <n>)";
+    reply = "error: " + error + " (commands: status, hold, step, stop, damp, off, zero <joint>, walk <vx> <vy> <wz> [--for <s>], result <n>)";
     return;
   }
   std::lock_guard<std::mutex> lock(mutex_);
@@ -174,8 +191,18 @@ void NonRealtimeService::drainRecords() {
       std::printf("lifecycle: tick %lld: %s -> %s (%s)\n", static_cast<long long>(t.tick), toString(t.from),
                   toString(t.to), t.reason.data());
     }
-    if (r.transitions > printed_transitions_) std::fflush(stdout);
+    // The walking command's and the gamepad's events, likewise.
+    for (std::uint32_t n = printed_teleop_events_ + 1; n <= r.teleop_events; ++n) {
+      const TeleopEvent& e = r.teleop_history[(n - 1) % kTeleopEventHistory];
+      if (e.number != n) {
+        std::printf("teleop: (events %u.. lost: more than %zu in one tick)\n", n, kTeleopEventHistory);
+        continue;
+      }
+      std::printf("teleop: tick %lld: %s\n", static_cast<long long>(e.tick), e.text.data());
+    }
+    if (r.transitions > printed_transitions_ || r.teleop_events > printed_teleop_events_) std::fflush(stdout);
     printed_transitions_ = r.transitions;
+    printed_teleop_events_ = r.teleop_events;
     latest_ = r;
     have_latest_ = true;
     if ((log_ != nullptr || mcap_ != nullptr) && r.tick % static_cast<std::uint64_t>(config_.log_every_ticks) == 0) {
@@ -238,6 +265,39 @@ std::string NonRealtimeService::statusText() {
   s << "controller_safety: " << safety::toString(static_cast<safety::SafetyState>(r.safety_state)) << " ("
     << safety::toString(static_cast<safety::FaultReason>(r.safety_reason)) << ")\n";
   s << "mpc_requests: " << r.mpc_sequence << " (late " << r.mpc_late_results << ")\n";
+  {
+    // The walking command: who, what was handed to the controller, what it follows this tick.
+    char line[256];
+    s << "command_source: " << toString(static_cast<CommandSource>(r.command_source)) << "\n";
+    if (std::isinf(r.command_valid_until)) {
+      std::snprintf(line, sizeof line, "command: vx %.3f vy %.3f wz %.3f (until replaced; %llu requests)",
+                    r.command_request[0], r.command_request[1], r.command_request[2],
+                    static_cast<unsigned long long>(r.velocity_requests));
+    } else {
+      std::snprintf(line, sizeof line, "command: vx %.3f vy %.3f wz %.3f (valid until %.3f s; %llu requests)",
+                    r.command_request[0], r.command_request[1], r.command_request[2], r.command_valid_until,
+                    static_cast<unsigned long long>(r.velocity_requests));
+    }
+    s << line << "\n";
+    std::string notes;
+    const char* axes[3] = {"vx", "vy", "wz"};
+    const std::uint8_t bits[3] = {control::kAxisVx, control::kAxisVy, control::kAxisYaw};
+    for (int i = 0; i < 3; ++i) {
+      if ((r.command_clamped_axes & bits[i]) != 0) notes += std::string(notes.empty() ? "" : ", ") + axes[i] + " clamped";
+      if ((r.command_deadband_axes & bits[i]) != 0) notes += std::string(notes.empty() ? "" : ", ") + axes[i] + " in the deadband";
+    }
+    if (r.command_stale) notes += std::string(notes.empty() ? "" : ", ") + "stale: ramping to zero";
+    else if (r.command_ramping) notes += std::string(notes.empty() ? "" : ", ") + "ramping";
+    std::snprintf(line, sizeof line, "command_applied: vx %.3f vy %.3f wz %.3f%s%s%s", r.command_shaped[0],
+                  r.command_shaped[1], r.command_shaped[2], notes.empty() ? "" : " (", notes.c_str(), notes.empty() ? "" : ")");
+    s << line << "\n";
+    const auto ms = [this](std::int64_t ticks) { return static_cast<double>(ticks) * 1e-3 * config_.period_us; };
+    std::snprintf(line, sizeof line, "gamepad_teleop: %s; last report %.0f ms ago, last event %.0f ms ago, faults %llu",
+                  toString(static_cast<TeleopState>(r.pad_state)), 1e-6 * static_cast<double>(r.pad_report_age_ns),
+                  ms(r.pad_event_age_ticks),
+                  static_cast<unsigned long long>(r.pad_faults));
+    s << line << "\n";
+  }
   s << "log_records: " << counters_.records << " (dropped " << records_.dropped() << ")\n";
   if (mcap_ != nullptr) {
     const log::McapWriter& w = mcap_->writer();
@@ -257,7 +317,9 @@ void NonRealtimeService::writeLogHeader() {
   }
   std::fprintf(log_, ",imu_qw,imu_qx,imu_qy,imu_qz,gyro_x,gyro_y,gyro_z,acc_x,acc_y,acc_z,mocap_x,mocap_y,mocap_z,"
                      "mocap_vx,mocap_vy,mocap_vz,est_x,est_y,est_z,est_vx,est_vy,est_vz,gait_phase,safety,"
-                     "min_collision_distance,mpc_requests,mpc_late,safe_off,safe_off_attempts,safe_off_confirmed\n");
+                     "min_collision_distance,mpc_requests,mpc_late,safe_off,safe_off_attempts,safe_off_confirmed,"
+                     "cmd_source,cmd_vx,cmd_vy,cmd_wz,cmd_valid_until,applied_vx,applied_vy,applied_wz,pad_state,"
+                     "pad_deadman,pad_vx,pad_vy,pad_wz,pad_frames,pad_faults,pad_disconnects,teleop_events\n");
 }
 
 void NonRealtimeService::writeLogLine(const TickLogRecord& r) {
@@ -272,9 +334,16 @@ void NonRealtimeService::writeLogLine(const TickLogRecord& r) {
                         &r.estimated_base_velocity}) {
     for (double v : *a) std::fprintf(log_, ",%.6g", v);
   }
-  std::fprintf(log_, ",%u,%u,%.6g,%llu,%llu,%s,%u,%u\n", r.gait_phase, r.safety_state, r.min_collision_distance,
+  std::fprintf(log_, ",%u,%u,%.6g,%llu,%llu,%s,%u,%u", r.gait_phase, r.safety_state, r.min_collision_distance,
                static_cast<unsigned long long>(r.mpc_sequence), static_cast<unsigned long long>(r.mpc_late_results),
                hal::motor::toString(r.safe_off_phase), r.safe_off_attempts, static_cast<unsigned>(r.safe_off_confirmed));
+  // The walking command and the pad: %.17g for the numbers a later check compares with an in-process run.
+  std::fprintf(log_, ",%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%d,%.17g,%.17g,%.17g,%llu,%llu,%llu,%u\n",
+               toString(static_cast<CommandSource>(r.command_source)), r.command_request[0], r.command_request[1],
+               r.command_request[2], r.command_valid_until, r.command_shaped[0], r.command_shaped[1], r.command_shaped[2],
+               padStateWord(static_cast<TeleopState>(r.pad_state)), r.pad_deadman ? 1 : 0, r.pad_request[0], r.pad_request[1],
+               r.pad_request[2], static_cast<unsigned long long>(r.pad_frames), static_cast<unsigned long long>(r.pad_faults),
+               static_cast<unsigned long long>(r.pad_disconnects), r.teleop_events);
 }
 
 }  // namespace rmpwbc::app

@@ -72,6 +72,7 @@ class NonRealtimeService {
   bool have_latest_ = false;
   std::uint32_t next_sequence_ = 1;
   std::uint32_t printed_transitions_ = 0;
+  std::uint32_t printed_teleop_events_ = 0;
   std::uint32_t last_result_sequence_ = 0;
   std::string last_result_;
   std::unique_ptr<hal::rt::ExecutionHistogram<>> tick_total_, tick_read_, tick_control_, tick_write_, wake_;

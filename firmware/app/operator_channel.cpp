@@ -6,10 +6,60 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace rmpwbc::app {
+namespace {
+
+// A plain decimal number ("0.3", "-.15", "1e-1"): no hex, no inf or nan, nothing after it.
+bool decimal(const std::string& text, double& value) {
+  if (text.empty() || text.find_first_of("xXpP") != std::string::npos || text.find_first_of("iInN") != std::string::npos) {
+    return false;
+  }
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(value);
+}
+
+bool parseWalk(std::istringstream& in, OperatorMessage& message, std::string& error) {
+  const char* names[3] = {"VX", "VY", "WZ"};
+  double* values[3] = {&message.vx, &message.vy, &message.wz};
+  for (int i = 0; i < 3; ++i) {
+    std::string word;
+    if (!(in >> word)) {
+      error = "walk needs VX VY WZ (m/s forward, m/s left, rad/s counter-clockwise) [--for SECONDS]";
+      return false;
+    }
+    if (!decimal(word, *values[i])) {
+      error = std::string("walk: ") + names[i] + " '" + word + "' is not a decimal number";
+      return false;
+    }
+    if (std::fabs(*values[i]) > kWalkLargestRequest) {
+      error = std::string("walk: ") + names[i] + " " + word + " is beyond +-10 (m/s or rad/s): not a walking speed";
+      return false;
+    }
+  }
+  message.duration = std::numeric_limits<double>::infinity();
+  std::string option;
+  if (in >> option) {
+    std::string seconds;
+    if (option != "--for" || !(in >> seconds)) {
+      error = "walk: expected --for SECONDS after VX VY WZ, got '" + option + "'";
+      return false;
+    }
+    if (!decimal(seconds, message.duration) || message.duration <= 0.0 || message.duration > kWalkLongestDuration) {
+      error = "walk: --for needs seconds in (0, 3600], got '" + seconds + "'";
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
 
 bool parseOperatorCommand(const std::string& text, OperatorMessage& message, std::string& error) {
   std::istringstream in(text);
@@ -29,6 +79,9 @@ bool parseOperatorCommand(const std::string& text, OperatorMessage& message, std
       return false;
     }
     message.joint = joint[0] - '0';
+  } else if (word == "walk") {
+    message.command = OperatorCommand::kWalk;
+    if (!parseWalk(in, message, error)) return false;
   } else {
     error = "unknown command '" + word + "'";
     return false;

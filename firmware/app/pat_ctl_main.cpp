@@ -14,7 +14,12 @@ constexpr const char* kUsage =
     "commands:\n"
     "  status        lifecycle state, latched reason, tick timing, bus and sensor statistics\n"
     "  hold          OFF -> CONNECT -> ENABLE -> HOLD: motors on, joints ramp to the stepping posture (robot held)\n"
-    "  step          HOLD -> STEP: the locomotion controller steps in place\n"
+    "  step          HOLD -> STEP: the locomotion controller steps in place (in STEP: back to stepping in place)\n"
+    "  walk VX VY WZ [--for SECONDS]\n"
+    "                STEP only: walk at VX m/s forward, VY m/s left, turning WZ rad/s counter-clockwise (body\n"
+    "                frame), clamped to the robot configuration's [walk] limits; answers with what the controller\n"
+    "                will follow. Holds until replaced by another walk, step, stop or damp, or for SECONDS.\n"
+    "                walk 0 0 0 returns to stepping in place. Refused while the gamepad's dead-man is held.\n"
     "  stop          HOLD/STEP -> STOP: joint damping, then motors off\n"
     "  damp          any enabled state -> DAMPING (latched as the reason), then motors off\n"
     "  off           motors off now (exit motor mode)\n"
@@ -37,7 +42,10 @@ int main(int argc, char** argv) {
   std::string command;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
+    if (!command.empty()) {
+      // After the command word everything is its arguments ("walk 0.2 -0.1 0 --for 2": negative numbers, --for).
+      command += " " + a;
+    } else if (a == "--help" || a == "-h") {
       std::fputs(kUsage, stdout);
       return 0;
     } else if (a == "--socket") {
@@ -56,8 +64,8 @@ int main(int argc, char** argv) {
     }
   }
   if (command.empty()) usageError("no command given");
+  rmpwbc::app::OperatorMessage message;
   if (command != "status") {
-    rmpwbc::app::OperatorMessage message;
     std::string error;
     if (!rmpwbc::app::parseOperatorCommand(command, message, error)) usageError(error);
   }
@@ -80,8 +88,10 @@ int main(int argc, char** argv) {
   while (std::chrono::steady_clock::now() < deadline) {
     if (!rmpwbc::app::operatorRequest(socket, "result " + sequence, timeout_ms, reply)) break;
     if (reply != "pending") {
-      std::printf("%s: %s\n", command.c_str(), reply.c_str());
-      return reply == "accepted" ? 0 : 1;
+      // walk answers with what it applied: "walk: applied vx 0.30 ..." (the numbers are in the answer).
+      const std::string shown = message.command == rmpwbc::app::OperatorCommand::kWalk ? "walk" : command;
+      std::printf("%s: %s\n", shown.c_str(), reply.c_str());
+      return reply == "accepted" || reply.rfind("applied", 0) == 0 ? 0 : 1;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -31,6 +32,33 @@ void copyVector(std::array<double, N>& out, const Eigen::Matrix<double, N, 1>& v
   for (int i = 0; i < N; ++i) out[static_cast<std::size_t>(i)] = v[i];
 }
 
+// The one place the firmware hands the walking command to the locomotion controller, once per tick on which the
+// request changed, on the control thread. The controller shapes it itself each tick (velocity_command.hpp), so the
+// simulator and the firmware follow the same command. BipedLocomotionController::setVelocityCommand comes with the
+// controller's walking (issue 26): until the controller has it, this compiles to nothing (the robot steps in
+// place, and the firmware's own shaper shows what it would follow); once it has it, it is called.
+template <typename C>
+void giveControllerVelocityCommand(C& controller, const control::VelocityCommandInput& request) {
+  if constexpr (requires { controller.setVelocityCommand(request); }) controller.setVelocityCommand(request);
+}
+
+// "vx 0.30 vy 0.00 wz 0.00" plus what the shaper did: "(vx clamped from 0.8)", "(vy 0.01 inside the deadband)".
+void describeApplied(char* out, std::size_t size, const control::VelocityCommandInput& in,
+                     const control::ShapedVelocityCommand& t, const control::VelocityCommandStatus& st) {
+  int n = std::snprintf(out, size, "applied vx %.2f vy %.2f wz %.2f", t.target_vx, t.target_vy, t.target_yaw_rate);
+  const char* names[3] = {"vx", "vy", "wz"};
+  const double asked[3] = {in.vx, in.vy, in.yaw_rate};
+  const std::uint8_t bits[3] = {control::kAxisVx, control::kAxisVy, control::kAxisYaw};
+  bool open = false;
+  for (int i = 0; i < 3 && n > 0 && static_cast<std::size_t>(n) < size; ++i) {
+    const char* what = (st.clamped_axes & bits[i]) != 0 ? "clamped from" : (st.deadband_axes & bits[i]) != 0 ? "inside the deadband:" : nullptr;
+    if (what == nullptr) continue;
+    n += std::snprintf(out + n, size - static_cast<std::size_t>(n), "%s%s %s %g", open ? "; " : " (", names[i], what, asked[i]);
+    open = true;
+  }
+  if (open && n > 0 && static_cast<std::size_t>(n) < size) std::snprintf(out + n, size - static_cast<std::size_t>(n), ")");
+}
+
 }  // namespace
 
 PatRobot::PatRobot(RobotConfig config)
@@ -39,7 +67,12 @@ PatRobot::PatRobot(RobotConfig config)
       controller_(std::make_unique<Controller>()),
       records_(std::make_unique<RecordRing>()),
       commands_(std::make_unique<CommandRing>()),
-      service_(config_, *records_, *commands_) {
+      service_(config_, *records_, *commands_),
+      gamepad_(config_.gamepad) {
+  teleop_.configure(config_.gamepad, config_.walk_limits, config_.period_us);
+  if (const char* error = command_preview_.setLimits(config_.walk_limits)) {
+    throw std::runtime_error(config_.origin + ": [walk]: " + error);
+  }
   overrun_guard_ = OverrunGuard(OverrunLimits{static_cast<std::uint32_t>(config_.max_missed_deadlines),
                                               static_cast<std::uint32_t>(config_.max_consecutive_overruns)});
   if (const char* error = controller_->setConfig(controller_config_)) {
@@ -75,6 +108,7 @@ PatRobot::PatRobot(RobotConfig config)
 }
 
 PatRobot::~PatRobot() {
+  gamepad_.stop();
   mpc_.stop();
   service_.stop();
 }
@@ -89,7 +123,7 @@ std::string PatRobot::startUp(std::string& report) {
     char line[160];
     std::snprintf(line, sizeof line, "mpc_thread: solved %llu, longest solve %.1f us\n",
                   static_cast<unsigned long long>(mpc_.solved()), 1e-3 * static_cast<double>(mpc_.maxSolveNs()));
-    return std::string(line);
+    return std::string(line) + gamepad_.statusText(hal::rt::MonotonicClock::nowNs());
   });
 
   hal::rt::RealtimeSettings control;
@@ -110,6 +144,7 @@ std::string PatRobot::startUp(std::string& report) {
     report += "\nMPC: inline in the control tick (realtime.mpc_thread = false)";
   }
   service_.start();
+  gamepad_.start();
   return {};
 }
 
@@ -180,6 +215,7 @@ void PatRobot::tick(std::int64_t now_ns, bool shutdown) {
   const std::int64_t t1 = hal::rt::MonotonicClock::nowNs();
 
   takeOperatorCommand();
+  takeGamepad();
   if (shutdown && !shutting_down_) {
     shutting_down_ = true;
     // SIGINT/SIGTERM: damping, then exit motor mode, then exit. Only a robot whose motors are on needs damping.
@@ -292,7 +328,20 @@ void PatRobot::takeOperatorCommand() {
   if (!commands_->pop(m)) return;
   const double held = secondsInState();
   const bool ramp_done = lifecycle_.state() == LifecycleState::kHold && ramp_.done(held);
+  const LifecycleState before = lifecycle_.state();
   const char* refusal = lifecycle_.request(m.command, tick_, ramp_done);
+  if (refusal == nullptr && m.command == OperatorCommand::kStep && before == LifecycleState::kStep) {
+    // `step` in STEP: back to stepping in place.
+    if (velocity_source_.source() != CommandSource::kNone) {
+      velocity_source_.stepInPlace();
+      teleop_events_.add(tick_, "pat-ctl step: walking command dropped, stepping in place");
+    }
+  }
+  bool described = false;
+  if (refusal == nullptr && m.command == OperatorCommand::kWalk) {
+    takeWalkCommand(m, refusal);
+    described = refusal == nullptr;
+  }
   if (refusal == nullptr && m.command == OperatorCommand::kZero) {
     // OFF: the bus is closed; open it for the one frame (the motor is then busy for about 1.5 s).
     refusal = "set-zero failed: CAN transport not available";
@@ -311,10 +360,89 @@ void PatRobot::takeOperatorCommand() {
   }
   record_.command = m.command;
   record_.command_sequence = m.sequence;
+  if (described) return;  // takeWalkCommand wrote what was applied
   if (refusal == nullptr) {
     copyText(record_.command_result, "accepted");
   } else {
     std::snprintf(record_.command_result.data(), record_.command_result.size(), "refused: %s", refusal);
+  }
+}
+
+// pat-ctl walk in STEP: the request on the controller's clock, answered with what the controller's shaper will make
+// of it (the target after the deadband and the limits).
+void PatRobot::takeWalkCommand(const OperatorMessage& m, const char*& refusal) {
+  if (!step_commanded_) {
+    refusal = "not stepping yet (the controller starts stepping step.start_delay after STEP)";
+    return;
+  }
+  const double period_s = 1e-6 * config_.period_us;
+  const double now = static_cast<double>(tick_ - state_entry_tick_) * period_s;
+  const control::VelocityCommandInput request{m.vx, m.vy, m.wz, std::isinf(m.duration) ? m.duration : now + m.duration};
+  refusal = velocity_source_.walk(request, teleop_.output().commanding);
+  if (refusal != nullptr) return;
+  control::VelocityCommandStatus st;
+  const control::ShapedVelocityCommand target = control::velocityCommandTarget(config_.walk_limits, request, now, st);
+  describeApplied(record_.command_result.data(), record_.command_result.size(), request, target, st);
+  if (std::isinf(m.duration)) {
+    teleop_events_.add(tick_, "pat-ctl walk %g %g %g until replaced: %s", m.vx, m.vy, m.wz, record_.command_result.data());
+  } else {
+    teleop_events_.add(tick_, "pat-ctl walk %g %g %g for %g s: %s", m.vx, m.vy, m.wz, m.duration,
+                       record_.command_result.data());
+  }
+}
+
+// The gamepad's latest snapshot, once per tick: its meaning (gamepad_teleop.hpp), its events in the log, its
+// buttons as lifecycle requests, and the configured reaction when it is lost while it commands.
+void PatRobot::takeGamepad() {
+  static_cast<void>(gamepad_.take());  // the latest snapshot, if a newer one arrived; its age says whether it is fresh
+  const GamepadSnapshot& snap = gamepad_.latest();
+  const GamepadTeleopOutput& pad = teleop_.update(snap, tick_, hal::rt::MonotonicClock::nowNs());
+  if (config_.gamepad.kind == GamepadDeviceKind::kNone) return;
+  if (pad.connected_now) teleop_events_.add(tick_, "gamepad connected: %s", snap.name.data());
+  if (pad.disconnected_now) teleop_events_.add(tick_, "gamepad disconnected (%llu so far)", static_cast<unsigned long long>(snap.disconnects));
+  if (pad.fault_now) {
+    teleop_events_.add(tick_, "gamepad: garbage in the event stream (%llu faults): the dead-man must be pressed again",
+                       static_cast<unsigned long long>(snap.faults));
+  }
+  const LifecycleState s = lifecycle_.state();
+  const bool in_step = s == LifecycleState::kStep;
+  // Lost while commanding the robot: zero velocity (velocity_source_ does it in actStep), then the reaction.
+  if (pad.loss != TeleopLoss::kNone && in_step && velocity_source_.source() == CommandSource::kGamepad) {
+    const bool lost = pad.loss != TeleopLoss::kReleased;
+    const char* reaction = !lost || config_.gamepad.on_loss == GamepadLossReaction::kStep ? "zero velocity, stepping in place"
+                           : config_.gamepad.on_loss == GamepadLossReaction::kStop     ? "zero velocity, stop"
+                                                                                        : "zero velocity, damping";
+    if (pad.loss == TeleopLoss::kStale) {
+      teleop_events_.add(tick_, "gamepad: %s (no report from its reader for %lld ms): %s", toString(pad.loss),
+                         static_cast<long long>(teleop_.reportAgeNs() / 1'000'000), reaction);
+    } else if (pad.loss == TeleopLoss::kSilent) {
+      teleop_events_.add(tick_, "gamepad: %s (no event for %lld ms with the dead-man held): %s", toString(pad.loss),
+                         static_cast<long long>(teleop_.ticksSinceEvent(tick_) * config_.period_us / 1000), reaction);
+    } else {
+      teleop_events_.add(tick_, "gamepad: %s: %s", toString(pad.loss), reaction);
+    }
+    if (lost && config_.gamepad.on_loss == GamepadLossReaction::kStop) {
+      static_cast<void>(lifecycle_.request(OperatorCommand::kStop, tick_, false, "gamepad lost"));
+    } else if (lost && config_.gamepad.on_loss == GamepadLossReaction::kDamp) {
+      static_cast<void>(lifecycle_.request(OperatorCommand::kDamp, tick_, false, "gamepad lost"));
+    }
+  }
+  // Buttons: damp before stop before step (the safest wins when two come in one tick).
+  const bool ramp_done = s == LifecycleState::kHold && ramp_.done(secondsInState());
+  OperatorCommand button = OperatorCommand::kNone;
+  if (pad.damp) button = OperatorCommand::kDamp;
+  else if (pad.stop) button = OperatorCommand::kStop;
+  else if (pad.step) button = OperatorCommand::kStep;
+  if (button == OperatorCommand::kNone) return;
+  if (button == OperatorCommand::kStep && in_step) {
+    teleop_events_.add(tick_, "gamepad step: already stepping (release the dead-man to step in place)");
+    return;
+  }
+  const char* refusal = lifecycle_.request(button, tick_, ramp_done, "gamepad");
+  if (refusal == nullptr) {
+    teleop_events_.add(tick_, "gamepad %s: accepted", toString(button));
+  } else {
+    teleop_events_.add(tick_, "gamepad %s: refused: %s", toString(button), refusal);
   }
 }
 
@@ -371,6 +499,13 @@ void PatRobot::actEnable() {
 // What entering a state means, run on the first tick in it (whatever caused the transition).
 void PatRobot::enterState() {
   state_entry_tick_ = tick_;
+  // The walking command belongs to one stay in STEP: a new one starts stepping in place, leaving it drops it.
+  if (velocity_source_.source() != CommandSource::kNone) {
+    teleop_events_.add(tick_, "walking command dropped (%s -> %s)", toString(velocity_source_.source()),
+                       toString(lifecycle_.state()));
+  }
+  velocity_source_.reset();
+  command_preview_.reset();
   switch (lifecycle_.state()) {
     case LifecycleState::kHold: {
       std::array<double, kJoints> from{};
@@ -413,6 +548,7 @@ void PatRobot::actStep() {
     controller_->command({gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
     step_commanded_ = true;
   }
+  if (step_commanded_) handVelocityCommand();
   exchangeMpc();
   if (lifecycle_.state() != LifecycleState::kStep) return;  // the MPC thread failed
   controller_->update(sensors_, commands_out_);
@@ -423,6 +559,33 @@ void PatRobot::actStep() {
     std::snprintf(reason_buffer_.data(), reason_buffer_.size(), "controller safety stop: %s", safety::toString(st.fault));
     lifecycle_.fault(tick_, reason_buffer_.data());
   }
+}
+
+// The walking command of this tick: who commands (velocity_command_source.hpp), the request handed to the controller
+// when it changed, and the firmware's own shaping of it (the command Pat follows, for the status and the log).
+void PatRobot::handVelocityCommand() {
+  const double period_s = 1e-6 * config_.period_us;
+  const double now = static_cast<double>(tick_ - state_entry_tick_) * period_s;
+  const GamepadTeleopOutput& pad = teleop_.output();
+  // While the pad commands, its request is renewed every tick for gamepad.timeout_ms: the firmware judges the pad
+  // (and hands zero the tick it stops); the controller's own timeout is the second line of defence.
+  const double pad_valid_until = now + teleop_.timeoutSeconds();
+  if (velocity_source_.update(pad, pad_valid_until, now)) {
+    giveControllerVelocityCommand(*controller_, velocity_source_.request());
+    ++velocity_requests_;
+  }
+  switch (velocity_source_.event()) {
+    case SourceEvent::kPadTookOver: teleop_events_.add(tick_, "gamepad: dead-man pressed: the pad commands the velocity"); break;
+    case SourceEvent::kPadTookFromCtl:
+      teleop_events_.add(tick_, "gamepad: dead-man pressed: the pad takes the command from pat-ctl walk");
+      break;
+    case SourceEvent::kCtlExpired:
+      teleop_events_.add(tick_, "pat-ctl walk expired: the controller ramps to zero, stepping in place");
+      break;
+    case SourceEvent::kPadStopped:  // said by takeGamepad with the reason (a pad lost outside STEP never commanded)
+    case SourceEvent::kNone: break;
+  }
+  command_preview_.update(velocity_source_.request(), now, period_s);
 }
 
 void PatRobot::exchangeMpc() {
@@ -599,6 +762,34 @@ void PatRobot::publishRecord() {
   r.mocap_accepted = mocap_.receiver().accepted();
   r.mocap_rejected = mocap_.receiver().rejected();
   r.mocap_lost = mocap_.receiver().lostPackets();
+
+  const bool stepping = lifecycle_.state() == LifecycleState::kStep;
+  const control::VelocityCommandInput& request = velocity_source_.request();
+  const control::ShapedVelocityCommand& shaped = command_preview_.output();
+  const control::VelocityCommandStatus& shaping = command_preview_.status();
+  r.command_source = static_cast<std::uint8_t>(velocity_source_.source());
+  r.command_request = stepping ? std::array<double, 3>{request.vx, request.vy, request.yaw_rate} : std::array<double, 3>{};
+  r.command_valid_until = stepping ? request.valid_until : 0.0;
+  r.command_shaped = stepping ? std::array<double, 3>{shaped.vx, shaped.vy, shaped.yaw_rate} : std::array<double, 3>{};
+  r.command_clamped_axes = stepping ? shaping.clamped_axes : 0;
+  r.command_deadband_axes = stepping ? shaping.deadband_axes : 0;
+  r.command_stale = stepping && shaping.stale;
+  r.command_ramping = stepping && shaping.ramping;
+  r.velocity_requests = velocity_requests_;
+  const GamepadTeleopOutput& pad = teleop_.output();
+  const GamepadSnapshot& snap = gamepad_.latest();
+  r.pad_state = static_cast<std::uint8_t>(pad.state);
+  r.pad_deadman = snap.deadman_held;
+  r.pad_request = {pad.vx, pad.vy, pad.wz};
+  r.pad_frames = snap.frames;
+  r.pad_faults = snap.faults;
+  r.pad_disconnects = snap.disconnects;
+  r.pad_report_age_ns = teleop_.reportAgeNs();
+  r.pad_event_age_ticks = teleop_.ticksSinceEvent(tick_);
+  if (r.teleop_events != teleop_events_.count()) {
+    r.teleop_events = teleop_events_.count();
+    r.teleop_history = teleop_events_.history();
+  }
   records_->push(r);
 }
 

@@ -4,7 +4,8 @@
 //
 //   wait (absolute clock_nanosleep; lockstep: as soon as the simulator answered)
 //   read   motors (MotorBus), IMU (MIP over serial), mocap (UDP); staleness -> fault flags
-//   act    operator command, lifecycle (robot_lifecycle.hpp): HOLD ramp, STEP controller, damping
+//   act    operator command, the gamepad's snapshot (gamepad_teleop.hpp), lifecycle (robot_lifecycle.hpp): HOLD
+//          ramp, STEP controller with the walking command (velocity_command_source.hpp), damping
 //   write  motors
 //   hand-offs: MPC request to its thread, the tick's record to the service
 //
@@ -17,13 +18,18 @@
 #include <memory>
 #include <string>
 
+#include "firmware/app/gamepad_service.hpp"
+#include "firmware/app/gamepad_teleop.hpp"
 #include "firmware/app/hold_ramp.hpp"
 #include "firmware/app/mpc_worker.hpp"
 #include "firmware/app/nonrealtime_service.hpp"
 #include "firmware/app/overrun_guard.hpp"
 #include "firmware/app/robot_config.hpp"
 #include "firmware/app/robot_lifecycle.hpp"
+#include "firmware/app/teleop_event_log.hpp"
+#include "firmware/app/velocity_command_source.hpp"
 #include "firmware/control/pat_locomotion_controller.hpp"
+#include "firmware/control/velocity_command.hpp"
 #include "hal/can/lockstep_transport.hpp"
 #include "hal/imu/serial_imu_port.hpp"
 #include "hal/mocap/udp_mocap_port.hpp"
@@ -63,6 +69,9 @@ class PatRobot {
   void checkDeadline(bool overrun, std::uint32_t missed);
   void readSensors(std::int64_t now_ns);
   void takeOperatorCommand();
+  void takeWalkCommand(const OperatorMessage& m, const char*& refusal);
+  void takeGamepad();
+  void handVelocityCommand();
   void enterState();
   void actConnect();
   void actEnable();
@@ -97,6 +106,14 @@ class PatRobot {
   OverrunGuard overrun_guard_;  // real-time mode: a gap or persistent overruns with the motors stiff -> DAMPING
   HoldRamp<kJoints> ramp_;
   hal::motor::SafeOffRecovery<kJoints> safe_off_;  // after a bus fault: the off sequence until every motor answered
+  GamepadService gamepad_;                 // the pad's reader thread (gamepad.device = none: never started)
+  GamepadTeleop teleop_;                   // what the pad means, per tick, on this thread
+  VelocityCommandSource velocity_source_;  // who commands the walking velocity (STEP)
+  // The same shaping the controller applies to the request (same class, limits and ticks), for the status and the
+  // log: the command Pat follows.
+  control::VelocityCommandShaper command_preview_;
+  TeleopEventLog teleop_events_;
+  std::uint64_t velocity_requests_ = 0;
 
   io::SensorFrame<kJoints> sensors_{};
   io::CommandFrame<kJoints> commands_out_{};

@@ -3,10 +3,13 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 #include <sys/stat.h>
 
 #include "firmware/config/config_file.hpp"
 #include "firmware/log/mcap_writer.hpp"
+#include "hal/gamepad/input_event_codes.hpp"
 #include "hal/imu/mip_imu_parser.hpp"
 #include "hal/imu/serial_imu_port.hpp"
 
@@ -75,6 +78,56 @@ void parseCan(const std::string& value, const std::string& origin, RobotConfig& 
     throw ConfigError(where + "is not socketcan:<interface> or unix:<path>");
   }
   c.can_target = target;
+}
+
+// gamepad.device: none | /path | name:<device name>.
+void parseGamepadDevice(const std::string& value, const std::string& origin, GamepadConfig& g) {
+  const std::string where = origin + ": gamepad.device: '" + value + "' ";
+  if (value == "none") {
+    g.kind = GamepadDeviceKind::kNone;
+    g.target.clear();
+  } else if (value.rfind("name:", 0) == 0) {
+    g.kind = GamepadDeviceKind::kName;
+    g.target = value.substr(5);
+    // EVIOCGNAME names are at most 255 bytes; leading blanks after the colon are the kernel's name, not ours.
+    while (!g.target.empty() && g.target.front() == ' ') g.target.erase(g.target.begin());
+    if (g.target.empty() || g.target.size() > 255) throw ConfigError(where + "needs a device name of 1..255 characters after name:");
+  } else if (!value.empty() && value[0] == '/') {
+    g.kind = GamepadDeviceKind::kPath;
+    g.target = value;
+    if (value.size() > 4095) throw ConfigError(where + "is longer than a path can be");
+  } else {
+    throw ConfigError(where + "is not none, an absolute path (/dev/input/eventN) or name:<device name>");
+  }
+}
+
+int gamepadCode(const std::string& key, const std::string& value, const std::string& origin, hal::gamepad::CodeKind kind) {
+  const int code = hal::gamepad::parseEventCode(value, kind);
+  if (code < 0) {
+    throw ConfigError(origin + ": " + key + ": '" + value + "' is not " +
+                      (kind == hal::gamepad::CodeKind::kAxis ? "an absolute axis (ABS_X, ABS_Y, ABS_RX, ... or 0..63)"
+                                                             : "a button (BTN_SOUTH, BTN_TL, ... or 0..767)"));
+  }
+  return code;
+}
+
+// "BTN_SELECT, BTN_MODE" (1..4 buttons) or "none".
+std::array<int, kGamepadButtonsPerAction> gamepadButtons(const std::string& key, const std::string& value,
+                                                         const std::string& origin) {
+  std::array<int, kGamepadButtonsPerAction> out{kNoButton, kNoButton, kNoButton, kNoButton};
+  if (value == "none") return out;
+  std::size_t n = 0, start = 0;
+  while (start <= value.size()) {
+    const std::size_t comma = value.find(',', start);
+    std::string item = value.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    while (!item.empty() && item.front() == ' ') item.erase(item.begin());
+    while (!item.empty() && item.back() == ' ') item.pop_back();
+    if (n == out.size()) throw ConfigError(origin + ": " + key + ": at most 4 buttons");
+    out[n++] = gamepadCode(key, item, origin, hal::gamepad::CodeKind::kButton);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
 }
 
 }  // namespace
@@ -156,6 +209,70 @@ RobotConfig parseRobotConfig(const std::string& text, const std::string& origin)
   c.step_start_delay = r.number("step.start_delay", 0.0, 10.0);
   c.damping_kd = r.number("stop.damping_kd", 0.1, 5.0);
   c.damping_duration = r.number("stop.damping_duration", 0.0, 10.0);
+
+  // The walking command's limits. Pat's 0.6 s gait and leg length bound what it can follow: the ranges refuse
+  // typos, the controller's tests and pat-sim walk say what the robot reaches (README, "Driving Pat").
+  control::VelocityCommandLimits& w = c.walk_limits;
+  w.max_vx_forward = r.number("walk.max_vx_forward", 0.0, 2.0);
+  w.max_vx_backward = r.number("walk.max_vx_backward", 0.0, 2.0);
+  w.max_vy = r.number("walk.max_vy", 0.0, 2.0);
+  w.max_yaw_rate = r.number("walk.max_yaw_rate", 0.0, 3.0);
+  w.deadband_linear = r.number("walk.deadband_linear", 0.0, 0.5);
+  w.deadband_yaw = r.number("walk.deadband_yaw", 0.0, 0.5);
+  w.max_linear_accel = r.number("walk.max_linear_accel", 0.01, 10.0);
+  w.max_yaw_accel = r.number("walk.max_yaw_accel", 0.01, 10.0);
+  if (const char* e = w.validate()) throw ConfigError(origin + ": [walk]: " + e);
+
+  GamepadConfig& g = c.gamepad;
+  parseGamepadDevice(r.text("gamepad.device", "none, /dev/input/eventN or name:<device name>"), origin, g);
+  g.grab = r.boolean("gamepad.grab");
+  // The reader reports every 10 ms: 20 ms is the least that is not a false alarm; beyond 5 s a stalled reader
+  // would let the robot walk on its last command far too long.
+  g.timeout_ms = r.integer("gamepad.timeout_ms", 20, 5000);
+  g.silence_ms = r.integer("gamepad.silence_ms", 0, 60000);
+  if (g.silence_ms > 0 && g.silence_ms < 50) {
+    throw ConfigError(origin + ": gamepad.silence_ms: " + std::to_string(g.silence_ms) +
+                      " is below 50 ms: a pad reports every 4-16 ms only while something changes (0 turns it off)");
+  }
+  const char* roles[kGamepadAxes] = {"vx", "vy", "wz"};
+  for (int a = 0; a < kGamepadAxes; ++a) {
+    GamepadAxisConfig& axis = g.axes[static_cast<std::size_t>(a)];
+    const std::string base = std::string("gamepad.") + roles[a] + ".";
+    axis.code = gamepadCode(base + "axis", r.text(base + "axis", "an absolute axis (ABS_X, ABS_Y, ABS_RX, ...)"), origin,
+                            hal::gamepad::CodeKind::kAxis);
+    axis.invert = r.boolean(base + "invert");
+    axis.scale = r.number(base + "scale", 0.0, 1.0);
+    for (int b = 0; b < a; ++b) {
+      if (g.axes[static_cast<std::size_t>(b)].code == axis.code) {
+        throw ConfigError(origin + ": " + base + "axis: the same axis as gamepad." + roles[b] + ".axis");
+      }
+    }
+  }
+  g.deadman = gamepadCode("gamepad.deadman", r.text("gamepad.deadman", "a button (BTN_TL, ...)"), origin,
+                          hal::gamepad::CodeKind::kButton);
+  g.step = gamepadButtons("gamepad.step", r.text("gamepad.step", "buttons (BTN_SOUTH, ...) or none"), origin);
+  g.stop = gamepadButtons("gamepad.stop", r.text("gamepad.stop", "buttons (BTN_EAST, ...) or none"), origin);
+  g.damp = gamepadButtons("gamepad.damp", r.text("gamepad.damp", "buttons (BTN_SELECT, BTN_MODE, ...) or none"), origin);
+  // One button, one meaning: a dead-man that also damps, or a step that also stops, is a wiring mistake.
+  {
+    std::vector<std::pair<int, std::string>> used{{g.deadman, "gamepad.deadman"}};
+    for (const auto& [list, key] : {std::pair{&g.step, "gamepad.step"}, std::pair{&g.stop, "gamepad.stop"},
+                                    std::pair{&g.damp, "gamepad.damp"}}) {
+      for (int code : *list) {
+        if (code == kNoButton) continue;
+        for (const auto& [other, other_key] : used) {
+          if (other == code) {
+            throw ConfigError(origin + ": " + key + ": " + hal::gamepad::eventCodeName(code, hal::gamepad::CodeKind::kButton) +
+                              " is already " + other_key);
+          }
+        }
+        used.emplace_back(code, key);
+      }
+    }
+  }
+  const std::string loss = r.choice("gamepad.on_loss", {"step", "stop", "damp"});
+  g.on_loss = loss == "stop" ? GamepadLossReaction::kStop : loss == "damp" ? GamepadLossReaction::kDamp
+                                                                            : GamepadLossReaction::kStep;
 
   c.log_path = r.text("log.path", "a file path, or none");
   c.log_every_ticks = r.integer("log.every_ticks", 1, 500);

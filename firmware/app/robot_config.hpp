@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "firmware/app/gamepad_config.hpp"
+#include "firmware/control/velocity_command.hpp"
 #include "hal/motor/joint_mapping.hpp"
 
 namespace rmpwbc::app {
@@ -73,6 +75,13 @@ struct RobotConfig {
 
   // [step]
   double step_start_delay = 0.1;           // s after STEP starts until the step-in-place command
+
+  // [walk]: the limits of the operator's walking command (pat-ctl walk, the gamepad): per-axis maxima, deadbands,
+  // acceleration limits (firmware/control/velocity_command.hpp)
+  control::VelocityCommandLimits walk_limits{};
+
+  // [gamepad]: the operator's pad and its mapping (gamepad_config.hpp)
+  GamepadConfig gamepad{};
 
   // [stop]: operator stop and shutdown: joint damping, then exit motor mode
   double damping_kd = 1.0;                 // N m s/rad

@@ -33,7 +33,7 @@ inline const char* toString(LifecycleState s) {
   return "UNKNOWN";
 }
 
-enum class OperatorCommand : std::uint8_t { kNone = 0, kHold, kStep, kStop, kDamp, kOff, kZero };
+enum class OperatorCommand : std::uint8_t { kNone = 0, kHold, kStep, kStop, kDamp, kOff, kZero, kWalk };
 
 inline const char* toString(OperatorCommand c) {
   switch (c) {
@@ -44,6 +44,7 @@ inline const char* toString(OperatorCommand c) {
     case OperatorCommand::kDamp: return "damp";
     case OperatorCommand::kOff: return "off";
     case OperatorCommand::kZero: return "zero";
+    case OperatorCommand::kWalk: return "walk";
   }
   return "unknown";
 }
@@ -77,33 +78,41 @@ class RobotLifecycle {
   [[nodiscard]] std::uint32_t transitions() const { return transitions_; }
   [[nodiscard]] const std::array<LifecycleTransition, kLifecycleHistory>& history() const { return history_; }
 
-  // An operator command; returns nullptr when taken, or why it was refused (a static sentence).
-  const char* request(OperatorCommand command, std::int64_t tick, bool hold_ramp_done) {
+  // An operator command; returns nullptr when taken, or why it was refused (a static sentence). `origin` names who
+  // gave it in the transition's reason ("operator: step", "gamepad: stop"): "operator" for pat-ctl.
+  const char* request(OperatorCommand command, std::int64_t tick, bool hold_ramp_done, const char* origin = "operator") {
+    std::array<char, kReasonSize> why{};
+    std::snprintf(why.data(), why.size(), "%s: %s", origin, toString(command));
     switch (command) {
       case OperatorCommand::kHold:
         if (state_ != LifecycleState::kOff) return "hold is only accepted in OFF";
         fault_latched_ = false;
-        enter(LifecycleState::kConnect, tick, "operator: hold");
+        enter(LifecycleState::kConnect, tick, why.data());
         return nullptr;
       case OperatorCommand::kStep:
-        if (state_ != LifecycleState::kHold) return "step is only accepted in HOLD";
+        // In STEP: back to stepping in place (the program drops the walking command); no transition.
+        if (state_ == LifecycleState::kStep) return nullptr;
+        if (state_ != LifecycleState::kHold) return "step is only accepted in HOLD (or in STEP: back to stepping in place)";
         if (!hold_ramp_done) return "the hold ramp has not reached the stepping posture yet";
-        enter(LifecycleState::kStep, tick, "operator: step");
+        enter(LifecycleState::kStep, tick, why.data());
         return nullptr;
       case OperatorCommand::kStop:
         if (state_ != LifecycleState::kHold && state_ != LifecycleState::kStep) return "stop is only accepted in HOLD or STEP";
-        enter(LifecycleState::kStop, tick, "operator: stop");
+        enter(LifecycleState::kStop, tick, why.data());
         return nullptr;
       case OperatorCommand::kDamp:
         if (!motorsEnabled(state_) || state_ == LifecycleState::kDamping) return "the motors are not enabled";
-        fault(tick, "operator: damp");
+        fault(tick, why.data());
         return nullptr;
       case OperatorCommand::kOff:
         if (state_ == LifecycleState::kOff) return "already OFF";
-        enter(LifecycleState::kOff, tick, "operator: off");
+        enter(LifecycleState::kOff, tick, why.data());
         return nullptr;
       case OperatorCommand::kZero:
         return state_ == LifecycleState::kOff ? nullptr : "set-zero is refused outside OFF";
+      case OperatorCommand::kWalk:
+        // The walking velocity itself is the program's (velocity_command_source.hpp); here only where it may be.
+        return state_ == LifecycleState::kStep ? nullptr : "walk is only accepted in STEP";
       case OperatorCommand::kNone: return "no command";
     }
     return "unknown command";

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "firmware/app/robot_lifecycle.hpp"
+#include "firmware/app/teleop_event_log.hpp"
 #include "hal/motor/safe_off_recovery.hpp"
 
 namespace rmpwbc::app {
@@ -84,7 +85,28 @@ struct TickLogRecord {
   // The operator command handled this tick (kNone if none) and its outcome.
   std::uint32_t command_sequence = 0;
   OperatorCommand command = OperatorCommand::kNone;
-  std::array<char, 64> command_result{};   // "accepted" or why it was refused
+  std::array<char, 128> command_result{};  // "accepted", "applied ..." (walk) or why it was refused
+
+  // The walking command (velocity_command_source.hpp): who commands, the request handed to the controller (body
+  // frame: m/s, m/s, rad/s; valid_until on the controller's clock, s, +inf: until replaced) and what the shaper makes
+  // of it this tick (firmware/control/velocity_command.hpp). Zero outside STEP.
+  std::uint8_t command_source = 0;                 // CommandSource
+  std::array<double, 3> command_request{};         // vx, vy, wz
+  double command_valid_until = 0.0;
+  std::array<double, 3> command_shaped{};          // vx, vy, wz followed this tick
+  std::uint8_t command_clamped_axes = 0, command_deadband_axes = 0;  // control::kAxis* bits
+  bool command_stale = false, command_ramping = false;
+  std::uint64_t velocity_requests = 0;             // requests handed to the controller since start-up
+  // The gamepad as the control thread sees it (gamepad_teleop.hpp).
+  std::uint8_t pad_state = 0;                      // TeleopState
+  bool pad_deadman = false;                        // held (in the reader's latest snapshot)
+  std::array<double, 3> pad_request{};             // the pad's mapped vx, vy, wz while it commands
+  std::uint64_t pad_frames = 0, pad_faults = 0, pad_disconnects = 0;
+  std::int64_t pad_report_age_ns = 0;    // wall time since the reader's latest snapshot
+  std::int64_t pad_event_age_ticks = 0;   // ticks since the pad's last event
+  // The walking command's and the pad's events (teleop_event_log.hpp).
+  std::uint32_t teleop_events = 0;
+  std::array<TeleopEvent, kTeleopEventHistory> teleop_history{};
 };
 
 }  // namespace rmpwbc::app

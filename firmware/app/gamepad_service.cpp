@@ -122,8 +122,9 @@ void GamepadService::lookForDevice(std::int64_t now_ns) {
   next_.connected = true;
   next_.grab = grab;
   ++next_.connections;
-  next_.state = evdev ? join({"connected '", name, "' (", path, ")"}) : join({"connected ", path, " (not an evdev device)"});
-  next_.state += grab == hal::gamepad::GrabStatus::kGrabbed ? std::string(", grabbed") : join({", ", hal::gamepad::toString(grab)});
+  next_.state = evdev ? join({"connected '", name, "' (", path, "), ",
+                               grab == hal::gamepad::GrabStatus::kGrabbed ? "grabbed" : hal::gamepad::toString(grab)})
+                      : join({"connected ", path, " (not an evdev device: no name, nothing to grab)"});
 }
 
 void GamepadService::readDevice(int wait_ms, std::int64_t now_ns) {

@@ -38,8 +38,18 @@ void copyVector(std::array<double, N>& out, const Eigen::Matrix<double, N, 1>& v
 // controller's walking (issue 26): until the controller has it, this compiles to nothing (the robot steps in
 // place, and the firmware's own shaper shows what it would follow); once it has it, it is called.
 template <typename C>
+concept TakesVelocityCommand = requires(C& c, const control::VelocityCommandInput& request) {
+  c.setVelocityCommand(request);
+};
+
+template <typename C>
 void giveControllerVelocityCommand(C& controller, const control::VelocityCommandInput& request) {
-  if constexpr (requires { controller.setVelocityCommand(request); }) controller.setVelocityCommand(request);
+  if constexpr (TakesVelocityCommand<C>) {
+    controller.setVelocityCommand(request);
+  } else {
+    static_cast<void>(controller);
+    static_cast<void>(request);
+  }
 }
 
 // "vx 0.30 vy 0.00 wz 0.00" plus what the shaper did: "(vx clamped from 0.8)", "(vy 0.01 inside the deadband)".
@@ -145,6 +155,9 @@ std::string PatRobot::startUp(std::string& report) {
   }
   service_.start();
   gamepad_.start();
+  report += TakesVelocityCommand<Controller>
+                ? "\nwalking command: handed to the controller (setVelocityCommand)"
+                : "\nwalking command: shaped and logged here; the controller has no setVelocityCommand yet, so Pat steps in place";
   return {};
 }
 

@@ -11,7 +11,7 @@
 
 namespace rmpwbc::app {
 
-inline constexpr std::size_t kTeleopEventTextSize = 112;
+inline constexpr std::size_t kTeleopEventTextSize = 160;
 inline constexpr std::size_t kTeleopEventHistory = 8;
 
 struct TeleopEvent {

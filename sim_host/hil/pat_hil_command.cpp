@@ -36,6 +36,10 @@ constexpr const char* kHilUsage =
     "                              imu silent, imu-checksum, imu-frozen, imu-nan (gyro x), imu-accel-bias\n"
     "                              (+150 m/s^2 x), mocap silent, mocap-nan\n"
     "  --absent-motor <id>         a motor that never answers (pat-firmware must refuse to start)\n"
+    "  --gamepad <path>            the operator's pad: a FIFO created here that pat-firmware reads (gamepad.device)\n"
+    "  --script <file>             the operator's actions at simulated times after `step`: `<s> ctl <pat-ctl\n"
+    "                              command>`, `<s> pad CODE=value ...` (one report), `<s> pad garbage <bytes>`,\n"
+    "                              `<s> pad unplug` (sim_host/hil/hil_operator_script.hpp)\n"
     "  --out <folder>              write hil.csv (true state per tick) and hil.json\n"
     "  --timeout <s>               how long to wait for pat-firmware (default 20)\n"
     "Exit codes: 0 the robot stepped without falling or colliding and pat-firmware stayed in STEP, 1 otherwise,\n"
@@ -165,6 +169,16 @@ int runHilCommand(int argc, char** argv) {
       o.faults.push_back(parseFault(value()));
     } else if (a == "--absent-motor") {
       o.absent_motors.push_back(static_cast<int>(integer(a, value(), 1, 255)));
+    } else if (a == "--gamepad") {
+      o.gamepad_fifo = value();
+      if (o.gamepad_fifo.empty() || o.gamepad_fifo[0] != '/') fail("--gamepad needs an absolute path");
+    } else if (a == "--script") {
+      const std::string path = value();
+      try {
+        o.script = loadHilScript(path);
+      } catch (const std::exception& e) {
+        fail(std::string("--script: ") + e.what());
+      }
     } else if (a == "--out") {
       o.out = value();
       if (o.out.empty()) fail("--out needs a folder");
@@ -177,6 +191,12 @@ int runHilCommand(int argc, char** argv) {
   if (!o.step && (!o.faults.empty() || o.push_force != 0.0)) {
     fail("--fault and --push-force act after `step`: they cannot be combined with --no-step");
   }
+  for (const HilAction& a : o.script) {
+    if (a.kind != HilActionKind::kOperator && o.gamepad_fifo.empty()) {
+      fail("--script line " + std::to_string(a.line) + " drives the pad: it needs --gamepad <path>");
+    }
+  }
+  if (!o.step && !o.script.empty()) fail("--script acts after `step`: it cannot be combined with --no-step");
   if (o.push_force != 0.0 && o.push_start + o.push_duration > o.duration) {
     fail("the push (--push-start + --push-duration) ends after the run (--duration)");
   }
@@ -215,6 +235,8 @@ int runHilCommand(int argc, char** argv) {
       for (bool on : r.motor_mode_at_end) std::printf(" %d", on ? 1 : 0);
       std::printf("\n");
     }
+    for (const std::string& line : r.script_log) std::printf("  %s\n", line.c_str());
+    if (r.script_not_done > 0) std::printf("  script: %zu actions not done (after the run's end)\n", r.script_not_done);
     if (!o.out.empty()) std::printf("  wrote %s/hil.{csv,json}\n", o.out.c_str());
     return r.success() && firmware_stepping ? 0 : 1;
   } catch (const std::exception& e) {

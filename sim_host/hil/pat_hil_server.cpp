@@ -16,6 +16,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <stdexcept>
 #include <thread>
 
@@ -25,6 +26,7 @@
 #include "hal/unixcan/unix_can_transport.hpp"
 #include "sim_host/scenarios/pat_stepping_setup.hpp"
 #include "sim_host/hil/external_motor_actuation.hpp"
+#include "sim_host/hil/hil_gamepad_fifo.hpp"
 #include "sim_host/hil/imu_packet_faults.hpp"
 #include "sim_host/simulation/run_recorder.hpp"
 
@@ -111,6 +113,33 @@ bool operatorCommand(const std::string& socket, const std::string& command, doub
   return false;
 }
 
+// The program's status, polled until `done(status)` or `timeout_s`; false on timeout (`status` keeps the last).
+template <typename Done>
+bool waitForStatus(const std::string& socket, double timeout_s, std::string& status, Done done) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < deadline) {
+    if (app::operatorRequest(socket, "status", 500, status) && done(status)) return true;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return false;
+}
+
+// The value of a "key: <number> ..." line of the status (-1 if absent).
+long long statusNumber(const std::string& status, const std::string& key) {
+  const std::string k = "\n" + key + ": ";
+  const auto at = status.find(k);
+  if (at == std::string::npos) return -1;
+  return std::strtoll(status.c_str() + at + k.size(), nullptr, 10);
+}
+
+// The program's pad reader has taken every byte written to the pad (so its control thread sees them on its next
+// tick): the lockstep hand-off of the pad.
+bool waitForPadBytes(const std::string& socket, std::uint64_t written, std::string& status) {
+  return waitForStatus(socket, 5.0, status, [written](const std::string& s) {
+    return statusNumber(s, "gamepad_bytes") >= static_cast<long long>(written);
+  });
+}
+
 // The encoder-slip fault's offset (rad at the joint): the in-process row's, far outside any joint's range.
 constexpr double kEncoderSlipRad = 3.0;
 // The error code the error-code fault reports (the in-process row's; e.g. over-temperature on T-motor firmware).
@@ -159,6 +188,25 @@ HilResult runHilServer(const HilOptions& o) {
   for (int id : o.absent_motors) actuation.setAbsent(id);
 
   std::string reply;
+  // The pad is plugged in before the operator starts: the program finds it (every 0.5 s it looks) while it is OFF,
+  // where nothing waits for the simulator.
+  std::unique_ptr<HilGamepadFifo> pad;
+  std::mt19937_64 garbage_rng(o.seed ^ 0x9ad0u);
+  if (!o.gamepad_fifo.empty()) {
+    pad = std::make_unique<HilGamepadFifo>(o.gamepad_fifo);
+    std::string status;
+    if (!waitForStatus(o.operator_socket, o.connect_timeout, status,
+                       [](const std::string& st) { return st.find("\ngamepad: connected") != std::string::npos; })) {
+      result.error = "pat-firmware did not find the pad at " + o.gamepad_fifo + " (is gamepad.device set to it?)";
+      return result;
+    }
+  }
+  std::size_t next_action = 0;
+  struct PendingResult {
+    std::size_t action;
+    std::string sequence;
+  };
+  std::vector<PendingResult> pending_results;  // the script's pat-ctl commands whose outcome is not known yet
   if (!operatorCommand(o.operator_socket, "hold", o.connect_timeout, reply)) {
     result.error = "pat-firmware did not take `hold` on " + o.operator_socket + " (" + reply + ")";
     return result;
@@ -215,6 +263,22 @@ HilResult runHilServer(const HilOptions& o) {
       actuation.watch();
       result.bus_back_time = sim->time();
       bus_off_until_tick = -1;
+    }
+    if (!pending_results.empty()) {
+      // The script's oldest pat-ctl command: taken on the tick that just ended unless another was queued before it
+      // (one command per tick). Its record may still be on its way to the program's status: a moment's retry.
+      std::string outcome = "pending";
+      for (int attempt = 0; attempt < 100 && outcome == "pending"; ++attempt) {
+        if (attempt > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        app::operatorRequest(o.operator_socket, "result " + pending_results.front().sequence, 2000, outcome);
+      }
+      if (outcome != "pending") {
+        const HilAction& a = o.script[pending_results.front().action];
+        char head[96];
+        std::snprintf(head, sizeof head, "script: t %.3f s (line %d): ", a.time, a.line);
+        result.script_log.push_back(std::string(head) + a.text + " -> " + outcome);
+        pending_results.erase(pending_results.begin());
+      }
     }
     if (!step_sequence.empty()) {
       // The program took `step` on the tick that just ended: it must have accepted it.
@@ -302,6 +366,42 @@ HilResult runHilServer(const HilOptions& o) {
           case HilFaultKind::kCanClosed: close_can = true; break;
         }
       }
+      // The operator's script: its pat-ctl commands queued, its pad's reports written and taken by the program's
+      // reader, before this period's answer (so the program's next tick sees them, in every run).
+      while (next_action < o.script.size() && o.script[next_action].time <= t + 1e-9 && !stop_sent) {
+        const HilAction& a = o.script[next_action];
+        char head[96];
+        std::snprintf(head, sizeof head, "script: t %.3f s (line %d): ", a.time, a.line);
+        std::string status;
+        if (a.kind == HilActionKind::kOperator) {
+          if (!operatorCommand(o.operator_socket, a.command, 2.0, reply)) {
+            result.script_log.push_back(std::string(head) + a.text + " -> not taken: " + reply);
+          } else {
+            pending_results.push_back({next_action, reply.substr(7)});
+          }
+        } else if (!pad || !pad->plugged()) {
+          result.script_log.push_back(std::string(head) + a.text + " -> no pad (--gamepad, or unplugged)");
+        } else if (a.kind == HilActionKind::kPadUnplug) {
+          pad->unplug();
+          const bool gone = waitForStatus(o.operator_socket, 5.0, status, [](const std::string& st) {
+            return st.find("\ngamepad: absent") != std::string::npos;
+          });
+          result.script_log.push_back(std::string(head) + a.text + (gone ? " -> the program's reader saw it go"
+                                                                           : " -> the program did not notice"));
+        } else {
+          if (a.kind == HilActionKind::kPadReport) pad->report(a.events, t);
+          else pad->garbage(a.garbage_bytes, garbage_rng);
+          const bool taken = waitForPadBytes(o.operator_socket, pad->bytesWritten(), status);
+          result.script_log.push_back(std::string(head) + a.text + " -> " +
+                                      (taken ? "taken by the program's reader (" + std::to_string(pad->bytesWritten()) + " bytes in all)"
+                                             : "NOT taken by the program's reader within 5 s"));
+          if (!taken) {
+            result.error = "pat-firmware's gamepad reader did not take the pad's bytes (" + a.text + ")";
+          }
+        }
+        ++next_action;
+      }
+      if (!result.error.empty()) break;
       if (since_release <= run_ticks) {
         std::size_t k = 0;
         row[k++] = t;
@@ -374,6 +474,13 @@ HilResult runHilServer(const HilOptions& o) {
     if (!o.lockstep && stop_sent && since_release > run_ticks + 2000) break;  // real time: 4 s for the stop
   }
   if (result.final_status.empty()) app::operatorRequest(o.operator_socket, "status", 2000, result.final_status);
+  for (const PendingResult& p : pending_results) {
+    std::string outcome;
+    app::operatorRequest(o.operator_socket, "result " + p.sequence, 2000, outcome);
+    result.script_log.push_back("script: (line " + std::to_string(o.script[p.action].line) + "): " +
+                                o.script[p.action].text + " -> " + outcome);
+  }
+  result.script_not_done = o.script.size() - next_action;
   result.frames = actuation.framesTaken();
   const auto& bus = actuation.account();
   result.damping_commands = bus.damping_commands;

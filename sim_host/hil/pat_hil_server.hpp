@@ -5,7 +5,13 @@
 //   IMU      MIP packets (the 3DM-GX5's) written to a pseudo-terminal, linked at a fixed path (`imu.device`)
 //   mocap    the project's 72-byte UDP packets to 127.0.0.1:<port> (`mocap.port`)
 //   operator the simulator plays the operator on the program's socket: `hold` at start, `step` after the hold,
-//            `stop` at the end (as a person would with pat-ctl), at fixed simulated times.
+//            `stop` at the end (as a person would with pat-ctl), at fixed simulated times; with --script also the
+//            script's pat-ctl commands (walk, step, ...) at its simulated times (hil_operator_script.hpp)
+//   gamepad  with --gamepad, the operator's pad as a FIFO of input_event records the program reads
+//            (`gamepad.device`), written at the script's simulated times (hil_gamepad_fifo.hpp). After each write
+//            the simulator waits until the program's reader reports the bytes taken (pat-ctl status,
+//            gamepad_bytes) before it answers the period, so the program's control thread sees the pad's report on
+//            the same tick in every run, exactly as it takes a `step` queued before the period's answer.
 //
 // Lockstep (default): the world advances one control period per SYNC frame the program sends after its tick's
 // commands (hal/can/lockstep_transport.hpp), and the program waits for this period's sensor samples, so a run is
@@ -21,6 +27,8 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "sim_host/hil/hil_operator_script.hpp"
 
 namespace rmpwbc::sim {
 
@@ -80,6 +88,8 @@ struct HilOptions {
   double push_duration = 0.02;
   std::vector<HilFault> faults;
   std::vector<int> absent_motors;  // motor ids that never answer (the program must refuse to start)
+  std::string gamepad_fifo;       // --gamepad: the pad's FIFO (empty: no pad)
+  std::vector<HilAction> script;  // --script: the operator's actions after the release
   std::string out;                // folder for hil.csv and hil.json; empty: none
   double connect_timeout = 20.0;  // s: how long to wait for the program (its socket, its CAN connection)
 };
@@ -105,6 +115,9 @@ struct HilResult {
   double bus_back_time = -1.0;
   std::uint64_t frames_lost = 0;
   std::array<bool, 6> motor_mode_at_end{};
+  // --script: one line per action done, with its outcome (pat-ctl's answer, the bytes the program's reader took).
+  std::vector<std::string> script_log;
+  std::size_t script_not_done = 0;  // actions after the run's end (or after a stop of the program)
   [[nodiscard]] bool success() const { return completed && !fallen && self_collisions == 0; }
 };
 

@@ -7,7 +7,8 @@
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
 #            mocap-nan | config-errors | mcap-log | mcap-log-full-disk | all-motors-silent | motor-error-code | bus-off | can-closed |
 #            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun | bus-off-retry |
-#            can-closed-sigterm | joint-velocity-implausible
+#            can-closed-sigterm | joint-velocity-implausible | walk-commands | gamepad-course | gamepad-release |
+#            gamepad-unplug | gamepad-silent | gamepad-garbage | gamepad-loss-damp
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
 build=$1 src=$2 scenario=$3
@@ -101,6 +102,88 @@ same_trajectory() {  # in-process.csv hil.csv -> prints rows compared; fails on 
              for (i = 1; i <= n; ++i) if (name[i] ~ /^q_/ || name[i] == "t") {
                j = col[ARGV[2], name[i]]; if (j && x[i] != $j) { printf "row %d (t = %s) column %s: %s vs %s\n", r, x[1], name[i], x[i], $j; exit 1 } } }
            END { printf "%d rows compared\n", compared }' "$1" "$2"
+}
+
+# --- The walking command and the gamepad (issue 26) ---
+# The firmware's tick log by column name: "tick value" per row (`col <name>`), the value at one tick (`at <name> <tick>`).
+col() { awk -F, -v name="$1" 'NR == 2 { for (i = 1; i <= NF; ++i) if ($i == name) c = i; next } NR > 2 && c { print $1, $c }' "$work/pat-firmware.csv"; }
+at() { awk -F, -v name="$1" -v t="$2" 'NR == 2 { for (i = 1; i <= NF; ++i) if ($i == name) c = i; next } NR > 2 && $1 == t { print $c; exit }' "$work/pat-firmware.csv"; }
+approx() { awk -v a="$1" -v b="$2" -v tol="${3:-1e-9}" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(a != "" && d <= tol) }'; }
+step_tick() { sed -n 's/^lifecycle: tick \([0-9]*\): HOLD -> STEP.*/\1/p' "$work/fw.out"; }
+# The tick of the first `teleop:` line matching $1 (empty if none).
+teleop_tick() { grep -m 1 "^teleop: tick [0-9]*: .*$1" "$work/fw.out" | sed -n 's/^teleop: tick \([0-9]*\):.*/\1/p'; }
+# Fails unless tick $1 lies within $3 ticks of the STEP tick plus $2 seconds (plus the one tick a command takes).
+near_time() {
+  local want=$(( $(step_tick) + $(awk -v t="$2" 'BEGIN { printf "%d", t / 0.002 + 0.5 }') + 1 ))
+  [ -n "$1" ] && [ $(( $1 - want )) -ge -$3 ] && [ $(( $1 - want )) -le $3 ] || fail "tick '$1' is not within $3 of $want ($2 s after STEP)"
+}
+# The robot configuration with the pad at $work/pad, and the script in $work/script.txt (from stdin).
+pad_configs() {  # extra sed expressions for the robot configuration...
+  make_configs 500 "$src/sim_host/config/pat.cfg"
+  sed -i -e "s#^device = none .*#device = $work/pad#" "$@" "$work/robot.cfg"
+  grep -q "^device = $work/pad$" "$work/robot.cfg" || fail "could not set gamepad.device"
+}
+# Runs the scenario's script for $1 s, then the checks every walking scenario shares: the firmware exited 0, the
+# lifecycle and the MPC as in the stepping test, no allocation on the control thread, no record dropped, and (while
+# the controller does not take the walking command) the true state bit-identical to the in-process `pat-sim step`.
+walk_run() {  # $1: duration; the remaining arguments go to pat-sim hil
+  local duration=$1; shift
+  "$sim" step --duration "$duration" --out "$work/inproc" > "$work/inproc.out" 2>&1
+  start --duration "$duration" --script "$work/script.txt" --out "$work/hil" "$@"
+  wait "$sim_pid"; sim_rc=$?
+  # In OFF after the run: a walk is refused, and says why.
+  out=$("$ctl" --socket "$work/operator.sock" walk 0.1 0 0 2>&1); walk_off_rc=$?
+  kill -TERM "$fw_pid" 2>/dev/null; wait "$fw_pid"; fw_rc=$?; fw_pid=""
+  cat "$work/sim.out"
+  grep "^teleop:" "$work/fw.out"
+  [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM (expected 0)"
+  [ "$walk_off_rc" -eq 1 ] && echo "$out" | grep -q "^walk: refused: walk is only accepted in STEP$" ||
+    fail "pat-ctl walk in OFF: exit $walk_off_rc: $out"
+  check "pat-ctl walk in OFF -> $out (exit 1)"
+  grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "the control thread allocated after start-up"
+  grep -q "^mpc_requests: [1-9][0-9]* (late 0)$" "$work/fw.out" || fail "MPC results late or no MPC"
+  grep -q "log_records: [0-9]* (dropped 0)" "$work/fw.out" || fail "log records dropped"
+  check "zero heap allocations in the control thread, no late MPC result, no log record dropped"
+  grep -q "script: .* -> .*NOT taken\|did not notice\|not taken:" "$work/sim.out" && fail "the firmware did not take a scripted action"
+  # The controller's walking lands separately (issue 26): until it takes the command, walking commands must leave the
+  # trajectory exactly as stepping in place leaves it. Once it takes it, this compares with the in-process
+  # `pat-sim walk` run of the same commands instead (to be connected with the controller's side).
+  if grep -q "^walking command: shaped and logged here" "$work/fw.out"; then
+    if grep -q "STEP -> STOP (operator: stop)" "$work/fw.out"; then
+      same_trajectory "$work/inproc/step.csv" "$work/hil/hil.csv" || fail "the HIL trajectory differs from the in-process run"
+      check "true state bit-identical to the in-process pat-sim step run (the controller does not take the command yet)"
+    fi
+  else
+    echo "note: the controller takes the walking command: the trajectory check against pat-sim walk is not connected yet"
+  fi
+}
+# The common start of the pad scenarios: the stick half forward without the dead-man (nothing), then the dead-man.
+pad_preamble() {
+  cat <<'SCRIPT'
+0.2 pad ABS_Y=-16384
+0.4 pad BTN_TL=1
+SCRIPT
+}
+# The pad stopped commanding at tick $1 with the log line $2: the tick log's command is zero from that tick (source
+# none), was the pad's the tick before, and the applied command ramps to zero at the acceleration limit; the robot
+# stepped to the operator's stop.
+check_pad_stop() {  # $1 tick, $2 what, $3 axis (vx, default, or wz), $4 its limit's change per tick (0.001 m/s, 0.002 rad/s)
+  local t=$1 what=$2 axis=${3:-vx} per_tick=${4:-0.001} before src cmd applied0 zero
+  [ -n "$t" ] || fail "no teleop line '$what'"
+  before=$(at cmd_source $(( t - 1 ))); src=$(at cmd_source "$t"); cmd=$(at cmd_$axis "$t")
+  [ "$before" = gamepad ] && [ "$src" = none ] && approx "$cmd" 0 0 ||
+    fail "tick log around $t: source $before -> $src, cmd_$axis $cmd (expected gamepad -> none, 0)"
+  applied0=$(at applied_$axis $(( t - 1 )))
+  approx "$applied0" 0 0 && fail "applied $axis was already zero before tick $t: nothing to ramp down"
+  zero=$(col applied_$axis | awk -v t="$t" '$1 >= t && $2 + 0 == 0 { print $1; exit }')
+  [ -n "$zero" ] || fail "the applied $axis never reached zero after tick $t"
+  # At the acceleration limit: about |applied| / (limit x 2 ms) ticks, never fewer.
+  awk -v a="$applied0" -v n=$(( zero - t + 1 )) -v s="$per_tick" 'BEGIN { if (a < 0) a = -a; exit !(n >= a / s - 1e-9 && n <= a / s + 2) }' ||
+    fail "applied $axis $applied0 at tick $(( t - 1 )) reached zero $(( zero - t + 1 )) ticks later (expected |$applied0| / $per_tick)"
+  check "tick $t: $what; the tick log's command zero from that tick (source gamepad -> none), applied $axis $applied0 ramped to 0 in $(( zero - t + 1 )) ticks (the acceleration limit)"
+  grep -q "DAMPING" "$work/fw.out" && fail "the firmware stopped: $(grep DAMPING "$work/fw.out" | head -1)"
+  grep -q "lifecycle: .*STEP -> STOP (operator: stop)" "$work/fw.out" || fail "no STEP -> STOP by the operator"
+  check "stepping in place to the operator's stop (no DAMPING)"
 }
 
 case $scenario in
@@ -569,6 +652,149 @@ case $scenario in
     check_bus_damped 400  # about 1 s x 500 Hz x 6 motors of damping
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
     ;;
+  walk-commands)
+    # pat-ctl walk from the simulator's script at fixed simulated times: applied and clamped, a timed walk expiring,
+    # step returning to stepping in place; each reaches the controller on the tick after it was queued.
+    make_configs 500 "$src/sim_host/config/pat.cfg"
+    cat > "$work/script.txt" <<'SCRIPT'
+0.5 ctl walk 0.2 0 0
+1.5 ctl walk 0.8 0.1 -0.9
+2.5 ctl walk 0 0 0.4 --for 1
+4.0 ctl walk 0 -0.1 0.01
+5.0 ctl step
+5.5 ctl walk 0.1 0 0
+6.0 ctl walk 0 0 0
+SCRIPT
+    walk_run 7
+    for line in "walk 0.2 0 0 -> applied vx 0.18 vy 0.00 wz 0.00" \
+                "walk 0.8 0.1 -0.9 -> applied vx 0.30 vy 0.08 wz -0.50 (vx clamped from 0.8; wz clamped from -0.9)" \
+                "walk 0 0 0.4 --for 1 -> applied vx 0.00 vy 0.00 wz 0.35" \
+                "walk 0 -0.1 0.01 -> applied vx 0.00 vy -0.08 wz 0.00 (wz inside the deadband: 0.01)" \
+                "step -> accepted" "walk 0 0 0 -> applied vx 0.00 vy 0.00 wz 0.00"; do
+      grep -qF "$line" "$work/sim.out" || fail "no script outcome '$line'"
+      check "script outcome: $line"
+    done
+    t=$(teleop_tick "pat-ctl walk 0.2 0 0 until replaced"); near_time "$t" 0.5 1
+    [ "$(at cmd_source "$t")" = pat-ctl ] && approx "$(at cmd_vx "$t")" 0.2 &&
+      [ "$(at cmd_source $(( t - 1 )))" = none ] || fail "tick log at $t: $(at cmd_source "$t") $(at cmd_vx "$t")"
+    check "tick $t: pat-ctl walk 0.2 0 0 reached the controller (tick log: source pat-ctl, cmd_vx 0.2)"
+    # The applied command: never faster than 0.5 m/s^2, reaching 0.18 m/s.
+    col applied_vx | awk -v t="$t" '$1 >= t - 1 && $1 < t + 600 { if (seen && ($2 - p > 0.001 + 1e-12 || p - $2 > 0.001 + 1e-12)) bad++; p = $2; seen = 1; if ($2 > 0.18 - 1e-12 && $2 < 0.18 + 1e-12) reach = 1 }
+                                   END { exit !(bad == 0 && reach) }' || fail "applied vx did not ramp at 0.5 m/s^2 to 0.18"
+    check "applied vx ramps at 0.5 m/s^2 (0.001 per tick) to 0.18 m/s"
+    e=$(teleop_tick "pat-ctl walk expired"); w=$(teleop_tick "pat-ctl walk 0 0 0.4 for 1 s")
+    # now > valid_until: 500 ticks of 2 ms make 1 s; the tick after is the first past it (or, by the last bit of
+    # the sum, the 500th itself: whichever, the controller's shaper decides on the same tick).
+    [ -n "$e" ] && [ $(( e - w )) -ge 500 ] && [ $(( e - w )) -le 501 ] || fail "the timed walk (tick $w) expired at tick '$e' (expected 500-501 ticks later)"
+    [ "$(at cmd_source "$e")" = none ] && [ "$(at cmd_source $(( e - 1 )))" = pat-ctl ] || fail "source at the expiry: $(at cmd_source "$e")"
+    check "walk --for 1 from tick $w expired at tick $e ($(( e - w )) ticks later), source none; the controller ramps it down"
+    s5=$(teleop_tick "pat-ctl step: walking command dropped"); near_time "$s5" 5.0 1
+    [ "$(at cmd_source "$s5")" = none ] && approx "$(at cmd_vy "$s5")" 0 0 || fail "pat-ctl step did not zero the command"
+    check "tick $s5: pat-ctl step: back to stepping in place (command zero)"
+    ;;
+  gamepad-course)
+    # The pad drives: dead-man, sticks forward, sideways, turning, release, pat-ctl taking over, the pad taking the
+    # command back from it, a refused pat-ctl walk while the pad commands, and the step button while stepping.
+    pad_configs
+    cat > "$work/script.txt" <<'SCRIPT'
+0.3 pad ABS_Y=-16384
+0.6 pad BTN_TL=1
+1.6 pad ABS_Y=0 ABS_X=-32768
+2.6 pad ABS_X=0 ABS_RX=16384
+3.6 pad BTN_TL=0
+3.8 ctl walk 0.1 0 0
+4.4 pad BTN_TL=1
+4.6 ctl walk 0.2 0 0
+5.4 pad BTN_SOUTH=1
+5.5 pad BTN_SOUTH=0
+5.8 pad BTN_TL=0
+SCRIPT
+    walk_run 7 --gamepad "$work/pad"
+    t1=$(teleop_tick "dead-man pressed: the pad commands the velocity"); near_time "$t1" 0.6 1
+    [ "$(at cmd_source $(( t1 - 1 )))" = none ] && approx "$(at cmd_vx $(( t1 - 1 )))" 0 0 ||
+      fail "the stick moved the robot before the dead-man (tick $(( t1 - 1 )))"
+    # The mapping: ABS_Y -16384 of -32768..32767 (flat 128): (16383.5 - 128) / (32767.5 - 128) of (0.3 + 0.02) m/s.
+    want=$(awk 'BEGIN { printf "%.6f", (16383.5 - 128) / (32767.5 - 128) * 0.32 }')
+    got=$(at cmd_vx "$t1")
+    approx "$got" "$want" 1e-6 || fail "pad vx $got (expected $want)"
+    [ "$(at cmd_source "$t1")" = gamepad ] && [ "$(at pad_state "$t1")" = commanding ] || fail "tick $t1: not the pad's"
+    check "tick $t1: dead-man pressed with the stick half forward: source gamepad, cmd_vx $got (expected $want); nothing before it"
+    t2=$(( $(step_tick) + 1 + 1600 / 2 ))
+    approx "$(at cmd_vy "$t2")" 0.17 && approx "$(at cmd_vx "$t2")" 0 0 || fail "left stick full left: vy $(at cmd_vy "$t2")"
+    approx "$(at applied_vy $(( t2 + 400 )))" 0.15 1e-12 ||
+      fail "applied vy $(at applied_vy $(( t2 + 400 ))) 0.8 s after full left (expected the 0.15 m/s limit)"
+    check "tick $t2: full left: cmd_vy 0.17 (limit + deadband), applied vy 0.15 m/s (the limit) 0.8 s later"
+    t3=$(( $(step_tick) + 1 + 2600 / 2 ))
+    wz=$(at cmd_wz "$t3"); want=$(awk 'BEGIN { printf "%.6f", -(16384.5 - 128) / (32767.5 - 128) * 0.55 }')
+    approx "$wz" "$want" 1e-6 || fail "pad wz $wz (expected $want)"
+    check "tick $t3: right stick half right: cmd_wz $wz (turning right)"
+    check_pad_stop "$(teleop_tick "gamepad: dead-man released: zero velocity")" "dead-man released while turning" wz 0.002
+    t4=$(teleop_tick "pad takes the command from pat-ctl walk"); near_time "$t4" 4.4 1
+    [ "$(at cmd_source $(( t4 - 1 )))" = pat-ctl ] && [ "$(at cmd_source "$t4")" = gamepad ] || fail "the pad did not take over at $t4"
+    check "tick $t4: the pad took the command from pat-ctl walk"
+    grep -qF "walk 0.2 0 0 -> refused: the gamepad has the command (its dead-man is held)" "$work/sim.out" ||
+      fail "pat-ctl walk was not refused while the pad commanded"
+    check "pat-ctl walk while the dead-man is held -> refused: the gamepad has the command"
+    [ -n "$(teleop_tick "gamepad step: already stepping")" ] || fail "the step button in STEP did not say so"
+    check "the step button while stepping: $(grep -m 1 'gamepad step:' "$work/fw.out")"
+    [ "$(teleop_tick "gamepad connected: $work/pad")" = 0 ] || fail "the pad was not connected from the first tick"
+    # The simulator's end closes the pad: the firmware's final status (after SIGTERM) has it removed.
+    grep -q "^gamepad: absent (removed: end of file (the writer closed))$" "$work/fw.out" &&
+      grep -q "^gamepad_disconnects: 1$" "$work/fw.out" || fail "final status: $(grep '^gamepad' "$work/fw.out")"
+    check "final status after the simulator closed the pad: $(grep '^gamepad:' "$work/fw.out" | tail -1)"
+    ;;
+  gamepad-release|gamepad-unplug|gamepad-garbage|gamepad-silent)
+    # The pad commanding forward, then the event at 1.4 s: the robot steps in place at once (a zero command), the
+    # event in the log at its tick.
+    case $scenario in
+      gamepad-silent) pad_configs -e "s/^silence_ms = 0 .*/silence_ms = 300/" ;;
+      *) pad_configs ;;
+    esac
+    { pad_preamble
+      case $scenario in
+        gamepad-release) echo "1.4 pad BTN_TL=0" ;;
+        gamepad-unplug) echo "1.4 pad unplug" ;;
+        gamepad-garbage) printf '1.4 pad garbage 37\n1.6 pad ABS_Y=-16384\n1.8 pad BTN_TL=0\n2.0 pad BTN_TL=1\n2.5 pad BTN_TL=0\n' ;;
+        # A pad that keeps reporting (the stick wobbles) until 1.4 s, then nothing with the dead-man held.
+        gamepad-silent) awk 'BEGIN { for (i = 5; i <= 14; ++i) printf "%.1f pad ABS_Y=%d\n", i / 10, -16384 - i % 2 }' ;;
+      esac; } > "$work/script.txt"
+    walk_run 3 --gamepad "$work/pad"
+    t1=$(teleop_tick "dead-man pressed: the pad commands the velocity"); near_time "$t1" 0.4 1
+    check "tick $t1: dead-man pressed: the pad commands (cmd_vx $(at cmd_vx "$t1"))"
+    case $scenario in
+      gamepad-release) t=$(teleop_tick "gamepad: dead-man released: zero velocity, stepping in place"); near_time "$t" 1.4 1
+        check_pad_stop "$t" "dead-man released: zero velocity, stepping in place" ;;
+      gamepad-unplug) t=$(teleop_tick "gamepad: pad disconnected: zero velocity, stepping in place"); near_time "$t" 1.4 1
+        check_pad_stop "$t" "pad disconnected (unplugged): zero velocity, stepping in place"
+        [ "$(at pad_state "$t")" = absent ] || fail "pad_state at $t: $(at pad_state "$t")"
+        grep -q "^gamepad: absent (" "$work/fw.out" && grep -q "^gamepad_disconnects: 1$" "$work/fw.out" ||
+          fail "final status: $(grep '^gamepad' "$work/fw.out")"
+        check "final status: $(grep '^gamepad:' "$work/fw.out" | tail -1); gamepad_disconnects: 1" ;;
+      gamepad-garbage) t=$(teleop_tick "gamepad: garbage in the pad's event stream: zero velocity, stepping in place"); near_time "$t" 1.4 1
+        check_pad_stop "$t" "garbage in the pad's event stream: zero velocity, stepping in place"
+        [ "$(at pad_faults "$t")" = 1 ] && [ "$(at pad_state "$t")" = rearm ] || fail "pad at $t: faults $(at pad_faults "$t"), state $(at pad_state "$t")"
+        check "tick $t: pad_faults 1, pad_state rearm (the dead-man is still held: it must be released and pressed again)"
+        t2=$(grep "^teleop: tick [0-9]*: gamepad: dead-man pressed: the pad commands" "$work/fw.out" | sed -n '2s/^teleop: tick \([0-9]*\):.*/\1/p')
+        near_time "$t2" 2.0 1
+        check "tick $t2: released and pressed again after the garbage: the pad commands again"
+        grep -q "^gamepad_garbage_records: 1 (bytes [1-9][0-9]*, " "$work/fw.out" || fail "final status: $(grep '^gamepad_garbage' "$work/fw.out")"
+        check "final status: $(grep '^gamepad_garbage_records:' "$work/fw.out" | tail -1)" ;;
+      gamepad-silent) t=$(teleop_tick "gamepad: pad silent (no event for"); near_time "$t" 1.7 2
+        check_pad_stop "$t" "$(grep -m 1 'gamepad: pad silent' "$work/fw.out" | sed 's/^teleop: tick [0-9]*: //')" ;;
+    esac
+    ;;
+  gamepad-loss-damp)
+    # gamepad.on_loss = damp: the pad unplugged while it commands damps the robot, with the reason latched.
+    pad_configs -e "s/^on_loss = step .*/on_loss = damp/"
+    { pad_preamble; echo "1.4 pad unplug"; } > "$work/script.txt"
+    start --duration 3 --script "$work/script.txt" --gamepad "$work/pad"; finish
+    cat "$work/sim.out"
+    grep "^teleop:" "$work/fw.out"
+    t=$(teleop_tick "gamepad: pad disconnected: zero velocity, damping"); near_time "$t" 1.4 1
+    check "tick $t: $(grep -m 1 'pad disconnected' "$work/fw.out" | sed 's/^teleop: tick [0-9]*: //')"
+    check_stop "gamepad lost: damp"
+    check_bus_damped
+    ;;
   config-errors)
     base=$src/firmware/app/config/pat-robot-hil.cfg
     try() {  # $1: description, $2: sed expression producing the bad file, $3: text the error must contain
@@ -586,6 +812,12 @@ case $scenario in
     try "bad motor direction" 's/^left_knee.direction = 1/left_knee.direction = 0/' "motors.left_knee.direction"
     try "duplicate motor id" 's/^right_knee.id = 6/right_knee.id = 5/' "motors."
     try "MPC priority above control" 's/^mpc_priority = 60/mpc_priority = 90/' "realtime.mpc_priority"
+    try "negative walking limit" 's/^max_vy = 0.15 .*/max_vy = -0.1/' "walk.max_vy: -0.1 is outside the allowed range"
+    try "bad gamepad device" 's/^device = none .*/device = event3/' "gamepad.device: 'event3' is not none, an absolute path"
+    try "unknown gamepad axis" 's/^wz.axis = .*/wz.axis = ABS_JOY/' "gamepad.wz.axis: 'ABS_JOY' is not an absolute axis"
+    try "a button with two meanings" 's/^stop = BTN_EAST .*/stop = BTN_TL/' "gamepad.stop: BTN_TL is already gamepad.deadman"
+    try "the same axis twice" 's/^vy.axis = .*/vy.axis = ABS_Y/' "gamepad.vy.axis: the same axis as gamepad.vx.axis"
+    try "silence too short" 's/^silence_ms = 0 .*/silence_ms = 20/' "gamepad.silence_ms: 20 is below 50 ms"
     out=$("$fw" --config "$work/none.cfg" 2>&1); [ $? -eq 1 ] && echo "$out" | grep -q "cannot open" || fail "missing file: $out"
     check "missing file -> $out"
     out=$("$fw" --config "$work" 2>&1); [ $? -eq 1 ] && echo "$out" | grep -q "not a regular file" || fail "directory: $out"
@@ -596,6 +828,11 @@ case $scenario in
     check "pat-ctl without a firmware -> $out"
     out=$("$ctl" jump 2>&1); [ $? -eq 2 ] || fail "pat-ctl unknown command must exit 2: $out"
     check "pat-ctl unknown command -> exit 2"
+    for bad in "walk" "walk 0.1 0" "walk nan 0 0" "walk 0x1 0 0" "walk 0.1 0 inf" "walk 11 0 0" "walk 0.1 0 0 --for 0"                "walk 0.1 0 0 --for" "walk 0.1 0 0 --four 2" "walk 0.1 0 0 --for 2 extra"; do
+      out=$("$ctl" --socket "$work/none.sock" $bad 2>&1); rc=$?
+      [ $rc -eq 2 ] && echo "$out" | grep -q "^pat-ctl: walk" || fail "pat-ctl $bad: exit $rc (expected 2): $out"
+      check "pat-ctl $bad -> exit 2: $(echo "$out" | head -1)"
+    done
     ;;
   *) echo "unknown scenario $scenario"; exit 2 ;;
 esac

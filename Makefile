@@ -32,7 +32,7 @@ SANITIZER_CXX ?= clang++-14
 # TinyPushSweep test: the others share its fixture's threaded run, which each test process would repeat), parallel
 # ODE worlds, and pat-firmware's threads: the MPC thread with its lock-free rings in the closed loop
 # (test_mpc_worker), the SPSC ring and the lockstep transport across threads (test_process_transports).
-TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_sim_world test_sim_stand test_mpc_worker \
+TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_sim_world test_sim_stand test_mpc_worker test_teleop \
               test_process_transports
 TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport|LatestValueMailbox|GamepadService
 

@@ -26,7 +26,9 @@ void VelocityCommandSource::reset() {
   request_ = control::VelocityCommandInput{0.0, 0.0, 0.0, kForever};
   source_ = CommandSource::kNone;
   event_ = SourceEvent::kNone;
-  changed_ = true;
+  // Nothing to hand over: a controller starting STEP steps in place by itself, and one leaving it stops. (An
+  // in-process run that never commands a velocity must see the same calls as a firmware run that never does.)
+  changed_ = false;
 }
 
 void VelocityCommandSource::set(const control::VelocityCommandInput& request) {

@@ -35,7 +35,7 @@ enum class SourceEvent : std::uint8_t {
 
 class VelocityCommandSource {
  public:
-  // Zero request, no source (a new STEP, or leaving it).
+  // Zero request, no source (a new STEP, or leaving it); not a change to hand to the controller.
   void reset();
   // pat-ctl walk: takes `request` (valid_until on the controller's clock) unless the pad commands. Returns nullptr,
   // or why it was refused. An all-zero request is stepping in place: source none.

@@ -4,3 +4,6 @@ rmpwbc_add_test(test_overrun_guard SOURCES test_overrun_guard.cpp LIBS rmpwbc::a
 # The MPC thread in the closed loop (and ThreadSanitizer's test of the control/MPC hand-off).
 rmpwbc_add_test(test_mpc_worker SOURCES test_mpc_worker.cpp
                 LIBS rmpwbc::app rmpwbc::locomotion_config rmpwbc::pat_locomotion rmpwbc::sim LABELS app)
+# Driving Pat (issue 26): the gamepad's meaning, who commands the velocity, the pad's reader thread on FIFOs, the
+# walk command's parsing and the lifecycle's answers.
+rmpwbc_add_test(test_teleop SOURCES test_teleop.cpp LIBS rmpwbc::app LABELS app)

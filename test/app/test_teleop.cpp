@@ -11,14 +11,18 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <thread>
 #include <vector>
 
 #include "firmware/app/gamepad_service.hpp"
 #include "firmware/app/gamepad_teleop.hpp"
 #include "firmware/app/operator_channel.hpp"
+#include "firmware/app/robot_config.hpp"
 #include "firmware/app/robot_lifecycle.hpp"
+#include "firmware/config/config_file.hpp"
 #include "firmware/app/velocity_command_source.hpp"
 #include "hal/gamepad/input_event_stream.hpp"
 #include "hal/rt/periodic_timer.hpp"
@@ -369,6 +373,101 @@ TEST(RobotLifecycle, WalkOnlyInStepStepInStepStaysAndTheOriginIsNamed) {
   EXPECT_EQ(l.state(), LifecycleState::kStep);
   EXPECT_EQ(l.request(OperatorCommand::kDamp, 8, true, "gamepad lost"), nullptr);
   EXPECT_STREQ(l.reason(), "gamepad lost: damp");
+}
+
+
+std::string shipped(const char* name) {
+  std::ifstream in(std::string(RMPWBC_SOURCE_DIR) + "/firmware/app/config/" + name);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// `key = value` replaced in the text (the first line that starts with the key in [walk] or after it: the gamepad's
+// `device` is not the IMU's), for one bad value at a time.
+std::string with(const std::string& text, const std::string& key, const std::string& value) {
+  const auto at = text.find("\n" + key + " = ", text.find("\n[walk]"));
+  EXPECT_NE(at, std::string::npos) << key;
+  const auto end = text.find('\n', at + 1);
+  return text.substr(0, at + 1) + key + " = " + value + text.substr(end);
+}
+
+TEST(RobotConfig, TheShippedWalkLimitsAndPadMappingAreTheIssuesAndAnXboxPads) {
+  const RobotConfig robot = parseRobotConfig(shipped("pat-robot.cfg"), "pat-robot.cfg");
+  EXPECT_EQ(robot.walk_limits.max_vx_forward, 0.3);
+  EXPECT_EQ(robot.walk_limits.max_vx_backward, 0.2);
+  EXPECT_EQ(robot.walk_limits.max_vy, 0.15);
+  EXPECT_EQ(robot.walk_limits.max_yaw_rate, 0.5);
+  EXPECT_EQ(robot.walk_limits.validate(), nullptr);
+  const GamepadConfig& g = robot.gamepad;
+  EXPECT_EQ(g.kind, GamepadDeviceKind::kName);
+  EXPECT_EQ(g.target, "Microsoft X-Box 360 pad");
+  EXPECT_TRUE(g.grab);
+  EXPECT_EQ(g.axes[0].code, ABS_Y);
+  EXPECT_EQ(g.axes[1].code, ABS_X);
+  EXPECT_EQ(g.axes[2].code, ABS_RX);
+  for (const auto& a : g.axes) {
+    EXPECT_TRUE(a.invert);
+    EXPECT_EQ(a.scale, 1.0);
+  }
+  EXPECT_EQ(g.deadman, BTN_TL);
+  EXPECT_EQ(g.step[0], BTN_SOUTH);
+  EXPECT_EQ(g.stop[0], BTN_EAST);
+  EXPECT_EQ(g.damp[0], BTN_SELECT);
+  EXPECT_EQ(g.damp[1], BTN_MODE);
+  EXPECT_EQ(g.on_loss, GamepadLossReaction::kStep);
+  EXPECT_EQ(g.silence_ms, 0);
+  // The HIL robot: the same limits and mapping, no pad unless a scenario gives it one.
+  const RobotConfig hil = parseRobotConfig(shipped("pat-robot-hil.cfg"), "pat-robot-hil.cfg");
+  EXPECT_EQ(hil.gamepad.kind, GamepadDeviceKind::kNone);
+  EXPECT_EQ(hil.walk_limits.max_linear_accel, robot.walk_limits.max_linear_accel);
+  EXPECT_EQ(hil.gamepad.timeout_ms, robot.gamepad.timeout_ms);
+}
+
+TEST(RobotConfig, GamepadDevicesButtonsAndReactionsParse) {
+  const std::string text = shipped("pat-robot.cfg");
+  EXPECT_EQ(parseRobotConfig(with(text, "device", "/dev/input/event7"), "r").gamepad.kind, GamepadDeviceKind::kPath);
+  EXPECT_EQ(parseRobotConfig(with(text, "device", "none"), "r").gamepad.kind, GamepadDeviceKind::kNone);
+  const RobotConfig named = parseRobotConfig(with(text, "device", "name: Sony Interactive Entertainment Wireless Controller"), "r");
+  EXPECT_EQ(named.gamepad.target, "Sony Interactive Entertainment Wireless Controller");
+  const RobotConfig buttons = parseRobotConfig(with(text, "damp", "BTN_MODE"), "r");
+  EXPECT_EQ(buttons.gamepad.damp[0], BTN_MODE);
+  EXPECT_EQ(buttons.gamepad.damp[1], kNoButton);
+  EXPECT_EQ(parseRobotConfig(with(text, "step", "none"), "r").gamepad.step[0], kNoButton);
+  EXPECT_EQ(parseRobotConfig(with(text, "on_loss", "damp"), "r").gamepad.on_loss, GamepadLossReaction::kDamp);
+  EXPECT_EQ(parseRobotConfig(with(text, "wz.axis", "0x04"), "r").gamepad.axes[2].code, ABS_RY);
+}
+
+TEST(RobotConfig, BadWalkAndGamepadValuesNameTheirKey) {
+  const std::string text = shipped("pat-robot.cfg");
+  const std::vector<std::array<std::string, 3>> bad = {
+      {"max_vx_forward", "-0.1", "walk.max_vx_forward"},
+      {"max_yaw_rate", "nan", "walk.max_yaw_rate"},
+      {"max_linear_accel", "0", "walk.max_linear_accel"},
+      {"deadband_linear", "1", "walk.deadband_linear"},
+      {"device", "event3", "gamepad.device"},
+      {"device", "name:", "gamepad.device"},
+      {"timeout_ms", "10", "gamepad.timeout_ms"},
+      {"silence_ms", "49", "gamepad.silence_ms"},
+      {"vx.axis", "BTN_TL", "gamepad.vx.axis"},
+      {"vy.axis", "ABS_Y", "gamepad.vy.axis"},
+      {"wz.scale", "1.5", "gamepad.wz.scale"},
+      {"vx.invert", "yes", "gamepad.vx.invert"},
+      {"deadman", "ABS_X", "gamepad.deadman"},
+      {"step", "BTN_TL", "gamepad.step"},
+      {"damp", "BTN_SELECT, BTN_SELECT", "gamepad.damp"},
+      {"damp", "BTN_A, BTN_B, BTN_X, BTN_Y, BTN_Z", "gamepad.damp"},
+      {"stop", "BTN_EAST,", "gamepad.stop"},
+      {"on_loss", "walk", "gamepad.on_loss"},
+  };
+  for (const auto& [key, value, named] : bad) {
+    try {
+      parseRobotConfig(with(text, key, value), "robot.cfg");
+      ADD_FAILURE() << key << " = " << value << " was accepted";
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << key << " = " << value << ": " << e.what();
+    }
+  }
 }
 
 // The reader thread's side on FIFOs in a folder of the test's own.

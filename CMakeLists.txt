@@ -95,7 +95,7 @@ endif()
 # The programs the kernel test bench (make kernel-test, scripts/kernel-test/) puts into its initramfs: those of
 # this list that exist in this tree (the robot executables may not yet), for the Makefile to build.
 set(_kernel_test_targets "")
-foreach(_target test_socketcan test_candump_log pat-motor-emulator pat-firmware pat-ctl)
+foreach(_target test_socketcan test_candump_log pat-motor-emulator pat-firmware pat-ctl uinput_gamepad)
   if(TARGET ${_target})
     list(APPEND _kernel_test_targets ${_target})
   endif()

@@ -292,9 +292,10 @@ std::string NonRealtimeService::statusText() {
                   r.command_shaped[1], r.command_shaped[2], notes.empty() ? "" : " (", notes.c_str(), notes.empty() ? "" : ")");
     s << line << "\n";
     const auto ms = [this](std::int64_t ticks) { return static_cast<double>(ticks) * 1e-3 * config_.period_us; };
-    std::snprintf(line, sizeof line, "gamepad_teleop: %s; last report %.0f ms ago, last event %.0f ms ago, faults %llu",
-                  toString(static_cast<TeleopState>(r.pad_state)), 1e-6 * static_cast<double>(r.pad_report_age_ns),
-                  ms(r.pad_event_age_ticks),
+    std::snprintf(line, sizeof line,
+                  "gamepad_teleop: %s; request vx %.3f vy %.3f wz %.3f; last report %.0f ms ago, last event %.0f ms ago, faults %llu",
+                  toString(static_cast<TeleopState>(r.pad_state)), r.pad_request[0], r.pad_request[1], r.pad_request[2],
+                  1e-6 * static_cast<double>(r.pad_report_age_ns), ms(r.pad_event_age_ticks),
                   static_cast<unsigned long long>(r.pad_faults));
     s << line << "\n";
   }

@@ -18,6 +18,7 @@ BEGIN {
   bench["realtime.max_missed_deadlines"] = "1000000"
   bench["realtime.max_consecutive_overruns"] = "1000000"
   bench["controller.config"] = "/bench/data/pat.cfg"   # the controller's tuning, copied next to this file
+  bench["gamepad.device"] = "name:rmpwbc virtual pad"  # the bench's pad: uinput_gamepad (steps/60-gamepad.sh)
   section = ""
 }
 /^[[:space:]]*\[[^]]+\][[:space:]]*(#.*)?$/ {

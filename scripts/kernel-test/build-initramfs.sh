@@ -5,7 +5,8 @@
 #   build-initramfs.sh <cache> <work folder> <output.cpio.gz> [binary ...]
 #
 # Contents: busybox-static (the shell and tools, /init below), can-utils, chrt, the CAN kernel modules needed for vcan
-# and raw sockets with their dependencies (from modules.dep), the given project binaries in /opt/rmpwbc/bin with
+# and raw sockets and the input modules evdev and uinput (the gamepad step), with their dependencies (from
+# modules.dep), the given project binaries in /opt/rmpwbc/bin with
 # the shared libraries `ldd` names, the bench's steps (steps/*.sh, run in name order by init.sh) and the files in
 # $KTEST_DATA (in /bench/data).
 set -euo pipefail
@@ -53,7 +54,8 @@ add_module() {  # $1: path relative to the modules folder
   loaded[$module]=1
   order+=("$module")
 }
-for name in can can-raw can-dev vcan; do
+# The input modules for the gamepad step: evdev (/dev/input/event*) and uinput (/dev/uinput, the virtual pad).
+for name in can can-raw can-dev vcan evdev uinput; do
   add_module "$(grep -oE "^[^:]*/${name}\.ko(\.[a-z]+)?:" "$modules_dir/modules.dep" | tr -d :)"
 done
 for module in "${order[@]}"; do

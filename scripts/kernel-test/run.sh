@@ -17,7 +17,7 @@ mkdir -p "$work"
 
 binaries=()
 for relative in test/hal/test_socketcan test/hal/test_candump_log sim_host/pat-motor-emulator firmware/app/pat-firmware \
-                firmware/app/pat-ctl; do
+                firmware/app/pat-ctl test/hal/uinput_gamepad; do
   if [ -x "$build/$relative" ]; then
     binaries+=("$build/$relative")
   else

@@ -13,3 +13,6 @@ rmpwbc_add_test(test_process_transports SOURCES test_process_transports.cpp
 # a flood in bounded polls, discovery.
 rmpwbc_add_test(test_gamepad SOURCES test_gamepad_stream.cpp test_gamepad_reader.cpp LIBS rmpwbc::hal_gamepad
                 LABELS hal)
+# A virtual gamepad through /dev/uinput for the kernel test bench (scripts/kernel-test/steps/60-gamepad.sh).
+add_executable(uinput_gamepad uinput_gamepad.cpp)
+target_link_libraries(uinput_gamepad PRIVATE rmpwbc_options rmpwbc::hal_gamepad)

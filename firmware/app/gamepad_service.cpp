@@ -143,6 +143,7 @@ void GamepadService::readDevice(int wait_ms, std::int64_t now_ns) {
     ++snapshot_.disconnects;
     next_attempt_ns_ = now_ns + std::int64_t{kRetryMs} * 1'000'000;
     ++next_.disconnects;
+    next_.last_removal = hal::gamepad::toString(why);
     setAbsent(join({"removed: ", hal::gamepad::toString(why)}));
   }
 }
@@ -207,7 +208,8 @@ std::string GamepadService::statusText(std::int64_t now_ns) const {
     std::snprintf(age, sizeof age, "%.3f s ago", 1e-9 * static_cast<double>(now_ns - s.last_event_ns));
     out << age << "\n";
   }
-  out << "gamepad_disconnects: " << s.disconnects << "\n";
+  out << "gamepad_disconnects: " << s.disconnects << (s.last_removal.empty() ? std::string() : " (last: " + s.last_removal + ")")
+      << "\n";
   out << "gamepad_garbage_records: " << s.garbage_records << " (bytes " << s.garbage_bytes << ", discarded frames "
       << s.discarded_frames << ", unrecovered drops " << s.unrecovered_drops << ")\n";
   out << "gamepad_bytes: " << s.bytes << "\n";

@@ -26,6 +26,7 @@ struct GamepadReaderStatus {
   bool configured = false;
   bool connected = false;
   std::string state;           // "connected 'name' (/dev/input/event5)" or "absent (why)"
+  std::string last_removal;    // why the last device went ("device removed (ENODEV)"), empty before any
   hal::gamepad::GrabStatus grab = hal::gamepad::GrabStatus::kNotAsked;
   std::uint64_t connections = 0;
   std::uint64_t disconnects = 0;

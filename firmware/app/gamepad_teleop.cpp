@@ -45,7 +45,8 @@ void GamepadTeleop::configure(const GamepadConfig& config, const control::Veloci
 
 double GamepadTeleop::mapAxis(int axis, double normalised) const {
   const GamepadAxisConfig& a = config_.axes[static_cast<std::size_t>(axis)];
-  const double v = (a.invert ? -normalised : normalised) * a.scale;
+  // + 0.0: an inverted centred stick is -0.0, which the log and the status would print as "-0.000".
+  const double v = (a.invert ? -normalised : normalised) * a.scale + 0.0;
   switch (axis) {
     case 0: return v >= 0.0 ? v * (limits_.max_vx_forward + limits_.deadband_linear)
                             : v * (limits_.max_vx_backward + limits_.deadband_linear);

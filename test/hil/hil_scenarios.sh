@@ -739,9 +739,9 @@ SCRIPT
     check "the step button while stepping: $(grep -m 1 'gamepad step:' "$work/fw.out")"
     [ "$(teleop_tick "gamepad connected: $work/pad")" = 0 ] || fail "the pad was not connected from the first tick"
     # The simulator's end closes the pad: the firmware's final status (after SIGTERM) has it removed.
-    grep -q "^gamepad: absent (removed: end of file (the writer closed))$" "$work/fw.out" &&
-      grep -q "^gamepad_disconnects: 1$" "$work/fw.out" || fail "final status: $(grep '^gamepad' "$work/fw.out")"
-    check "final status after the simulator closed the pad: $(grep '^gamepad:' "$work/fw.out" | tail -1)"
+    grep -q "^gamepad: absent (" "$work/fw.out" &&
+      grep -q "^gamepad_disconnects: 1 (last: end of file (the writer closed))$" "$work/fw.out" || fail "final status: $(grep '^gamepad' "$work/fw.out")"
+    check "final status after the simulator closed the pad: $(grep '^gamepad_disconnects:' "$work/fw.out" | tail -1)"
     ;;
   gamepad-release|gamepad-unplug|gamepad-garbage|gamepad-silent)
     # The pad commanding forward, then the event at 1.4 s: the robot steps in place at once (a zero command), the
@@ -767,9 +767,9 @@ SCRIPT
       gamepad-unplug) t=$(teleop_tick "gamepad: pad disconnected: zero velocity, stepping in place"); near_time "$t" 1.4 1
         check_pad_stop "$t" "pad disconnected (unplugged): zero velocity, stepping in place"
         [ "$(at pad_state "$t")" = absent ] || fail "pad_state at $t: $(at pad_state "$t")"
-        grep -q "^gamepad: absent (" "$work/fw.out" && grep -q "^gamepad_disconnects: 1$" "$work/fw.out" ||
+        grep -q "^gamepad: absent (" "$work/fw.out" && grep -q "^gamepad_disconnects: 1 (last: end of file (the writer closed))$" "$work/fw.out" ||
           fail "final status: $(grep '^gamepad' "$work/fw.out")"
-        check "final status: $(grep '^gamepad:' "$work/fw.out" | tail -1); gamepad_disconnects: 1" ;;
+        check "final status: $(grep '^gamepad:' "$work/fw.out" | tail -1); $(grep '^gamepad_disconnects:' "$work/fw.out" | tail -1)" ;;
       gamepad-garbage) t=$(teleop_tick "gamepad: garbage in the pad's event stream: zero velocity, stepping in place"); near_time "$t" 1.4 1
         check_pad_stop "$t" "garbage in the pad's event stream: zero velocity, stepping in place"
         [ "$(at pad_faults "$t")" = 1 ] && [ "$(at pad_state "$t")" = rearm ] || fail "pad at $t: faults $(at pad_faults "$t"), state $(at pad_state "$t")"

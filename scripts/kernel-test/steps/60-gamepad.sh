@@ -107,10 +107,12 @@ wait_field 10 gamepad_teleop "^dead-man held \(commanding\)" || fail "the dead-m
 say quit
 exec 3>&-
 wait "$pad_pid"; pad_pid=""
-wait_field 10 gamepad "^absent \(removed: device removed \(ENODEV\)\)" || fail "the removal was not detected: $(field gamepad)"
-[ "$(field gamepad_disconnects)" = 1 ] || fail "gamepad_disconnects $(field gamepad_disconnects)"
+# (After the removal the firmware looks for the pad again every 0.5 s: the state then says it is not there, the
+# disconnect line keeps why the last one went.)
+wait_field 10 gamepad_disconnects "^1 \(last: device removed \(ENODEV\)\)$" || fail "the removal was not detected: $(field gamepad_disconnects)"
+field gamepad | grep -q "^absent (" || fail "the pad is not absent after its removal: $(field gamepad)"
 wait_field 5 gamepad_teleop "^absent; request vx 0.000 vy 0.000 wz 0.000" || fail "after the removal: $(field gamepad_teleop)"
-echo "gamepad scenario: removed (commanding): gamepad: $(field gamepad); gamepad_disconnects 1; gamepad_teleop: $(field gamepad_teleop | cut -d';' -f1-2)"
+echo "gamepad scenario: removed while commanding: gamepad_disconnects: $(field gamepad_disconnects); gamepad_teleop: $(field gamepad_teleop | cut -d';' -f1-2)"
 grep -q "^teleop: tick [0-9]*: gamepad disconnected (1 so far)" /tmp/gamepad-firmware.out || fail "no disconnect in the firmware's log"
 
 # 4. Plugged in again: found again (discovery every 0.5 s), the dead-man held through it does not count.

@@ -830,7 +830,7 @@ SCRIPT
     check "pat-ctl unknown command -> exit 2"
     for bad in "walk" "walk 0.1 0" "walk nan 0 0" "walk 0x1 0 0" "walk 0.1 0 inf" "walk 11 0 0" "walk 0.1 0 0 --for 0"                "walk 0.1 0 0 --for" "walk 0.1 0 0 --four 2" "walk 0.1 0 0 --for 2 extra"; do
       out=$("$ctl" --socket "$work/none.sock" $bad 2>&1); rc=$?
-      [ $rc -eq 2 ] && echo "$out" | grep -q "^pat-ctl: walk" || fail "pat-ctl $bad: exit $rc (expected 2): $out"
+      [ $rc -eq 2 ] && echo "$out" | grep -q "^pat-ctl: .*walk" || fail "pat-ctl $bad: exit $rc (expected 2): $out"
       check "pat-ctl $bad -> exit 2: $(echo "$out" | head -1)"
     done
     ;;

@@ -210,8 +210,8 @@ RobotConfig parseRobotConfig(const std::string& text, const std::string& origin)
   c.damping_kd = r.number("stop.damping_kd", 0.1, 5.0);
   c.damping_duration = r.number("stop.damping_duration", 0.0, 10.0);
 
-  // The walking command's limits. Pat's 0.6 s gait and leg length bound what it can follow: the ranges refuse
-  // typos, the controller's tests and pat-sim walk say what the robot reaches (README, "Driving Pat").
+  // The walking command's limits. Pat's 0.6 s gait and leg length bound what it can follow: these ranges only refuse
+  // typos; what Pat reaches is the controller's to show (pat-sim walk). firmware/app/README.md, "Driving Pat".
   control::VelocityCommandLimits& w = c.walk_limits;
   w.max_vx_forward = r.number("walk.max_vx_forward", 0.0, 2.0);
   w.max_vx_backward = r.number("walk.max_vx_backward", 0.0, 2.0);

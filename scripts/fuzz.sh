@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-${FUZZ_SECONDS:-60}}
 shift || true
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=(mit_motor_bus mip_imu mocap_packet config_file urdf_parser model_eval mcap_scanner); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=(mit_motor_bus mip_imu mocap_packet config_file urdf_parser model_eval mcap_scanner gamepad_stream); fi
 scripts/install-deps.sh
 CXX=${FUZZ_CXX:-clang++-14}
 command -v "$CXX" >/dev/null || CXX=clang++
@@ -24,6 +24,7 @@ declare -A sources=(
   [config_file]="firmware/config/config_file.cpp firmware/control/locomotion_config_file.cpp"
   [urdf_parser]="codegen/urdf/urdf_parser.cpp"
   [model_eval]="codegen/tools/model_eval_input.cpp"
+  [gamepad_stream]="hal/gamepad/input_event_stream.cpp hal/gamepad/gamepad_state.cpp"
   [mcap_scanner]="firmware/log/mcap_scanner.cpp firmware/log/mcap_writer.cpp firmware/log/mcap_compression.cpp firmware/log/mcap_record_encoding.cpp firmware/log/mcap_format.cpp firmware/log/crc32.cpp"
 )
 declare -A libs=([urdf_parser]="-ltinyxml2" [mcap_scanner]="-lzstd")

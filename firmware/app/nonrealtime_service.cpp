@@ -269,7 +269,10 @@ std::string NonRealtimeService::statusText() {
     // The walking command: who, what was handed to the controller, what it follows this tick.
     char line[256];
     s << "command_source: " << toString(static_cast<CommandSource>(r.command_source)) << "\n";
-    if (std::isinf(r.command_valid_until)) {
+    if (r.state != LifecycleState::kStep) {
+      std::snprintf(line, sizeof line, "command: none (not stepping; %llu requests handed to the controller so far)",
+                    static_cast<unsigned long long>(r.velocity_requests));
+    } else if (std::isinf(r.command_valid_until)) {
       std::snprintf(line, sizeof line, "command: vx %.3f vy %.3f wz %.3f (until replaced; %llu requests)",
                     r.command_request[0], r.command_request[1], r.command_request[2],
                     static_cast<unsigned long long>(r.velocity_requests));

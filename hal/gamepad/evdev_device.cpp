@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -74,6 +75,12 @@ std::string EvdevDevice::open(const std::string& path) {
   close();
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) return path + ": " + std::strerror(errno);
+  // A regular file or a folder is never a pad: it would read as garbage and end of file every retry.
+  struct stat info {};
+  if (::fstat(fd, &info) == 0 && (S_ISREG(info.st_mode) || S_ISDIR(info.st_mode))) {
+    ::close(fd);
+    return path + (S_ISDIR(info.st_mode) ? ": a folder" : ": a regular file") + ", not an input device";
+  }
   fd_ = fd;
   path_ = path;
   query();

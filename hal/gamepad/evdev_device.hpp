@@ -50,7 +50,7 @@ class EvdevDevice {
   EvdevDevice& operator=(EvdevDevice&& other) noexcept;
 
   // Opens `path` read-only, non-blocking, close-on-exec, and asks what it is. Returns an error sentence (naming
-  // the path and errno), or empty.
+  // the path and errno, or that it is a regular file or a folder: never an input device), or empty.
   std::string open(const std::string& path);
   // Takes ownership of an open descriptor (made non-blocking), e.g. a pipe's read end in a test.
   void adopt(int fd, const std::string& label);

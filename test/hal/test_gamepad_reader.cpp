@@ -217,6 +217,10 @@ TEST(EvdevDevice, OpenReportsTheErrnoAndNonEvdevFilesAreNotRefused) {
   // A FIFO with no writer reads end of file: the caller treats it as gone.
   EXPECT_EQ(d.read(buffer, sizeof buffer).status, ReadStatus::kEndOfFile);
   d.close();
+  EXPECT_NE(d.open(folder.string()).find("a folder, not an input device"), std::string::npos);
+  std::ofstream(folder / "file") << "x";
+  EXPECT_NE(d.open((folder / "file").string()).find("a regular file, not an input device"), std::string::npos);
+  EXPECT_FALSE(d.isOpen());
   std::filesystem::remove_all(folder);
 }
 
@@ -232,7 +236,7 @@ TEST(EvdevDevice, DiscoveryListsEventNodesInNumberOrderAndNamesWhatItSaw) {
   EvdevDevice d;
   const std::string e = openEvdevByName("Microsoft X-Box 360 pad", folder.string(), d);
   EXPECT_NE(e.find("no input device named 'Microsoft X-Box 360 pad'"), std::string::npos) << e;
-  EXPECT_NE(e.find("event2 ''"), std::string::npos) << e;  // opened, not an input device: no name
+  EXPECT_NE(e.find("event2: a regular file, not an input device"), std::string::npos) << e;
   EXPECT_FALSE(d.isOpen());
   EXPECT_NE(openEvdevByName("x", (folder / "missing").string(), d).find("no event devices"), std::string::npos);
   std::filesystem::remove_all(folder);

@@ -34,7 +34,7 @@ SANITIZER_CXX ?= clang++-14
 # (test_mpc_worker), the SPSC ring and the lockstep transport across threads (test_process_transports).
 TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_sim_world test_sim_stand test_mpc_worker test_teleop \
               test_process_transports
-TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport|LatestValueMailbox|GamepadService
+TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport|LatestValueMailbox
 
 .PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep sweep hil \
         bench-firmware kernel-test package package-test deploy

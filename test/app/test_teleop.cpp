@@ -421,7 +421,9 @@ TEST(RobotConfig, TheShippedWalkLimitsAndPadMappingAreTheIssuesAndAnXboxPads) {
   const RobotConfig hil = parseRobotConfig(shipped("pat-robot-hil.cfg"), "pat-robot-hil.cfg");
   EXPECT_EQ(hil.gamepad.kind, GamepadDeviceKind::kNone);
   EXPECT_EQ(hil.walk_limits.max_linear_accel, robot.walk_limits.max_linear_accel);
-  EXPECT_EQ(hil.gamepad.timeout_ms, robot.gamepad.timeout_ms);
+  EXPECT_EQ(hil.gamepad.deadman, robot.gamepad.deadman);
+  EXPECT_EQ(robot.gamepad.timeout_ms, 200);
+  EXPECT_GE(hil.gamepad.timeout_ms, robot.gamepad.timeout_ms);  // lockstep on a loaded desktop: more slack
 }
 
 TEST(RobotConfig, GamepadDevicesButtonsAndReactionsParse) {

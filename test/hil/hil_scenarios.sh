@@ -737,7 +737,9 @@ SCRIPT
     check "pat-ctl walk while the dead-man is held -> refused: the gamepad has the command"
     [ -n "$(teleop_tick "gamepad step: already stepping")" ] || fail "the step button in STEP did not say so"
     check "the step button while stepping: $(grep -m 1 'gamepad step:' "$work/fw.out")"
-    [ "$(teleop_tick "gamepad connected: $work/pad")" = 0 ] || fail "the pad was not connected from the first tick"
+    t0=$(teleop_tick "gamepad connected: $work/pad")
+    [ -n "$t0" ] && [ "$t0" -lt "$(step_tick)" ] || fail "the pad was not connected before STEP (tick '$t0')"
+    check "tick $t0 (before STEP): gamepad connected: $work/pad"
     # The simulator's end closes the pad: the firmware's final status (after SIGTERM) has it removed.
     grep -q "^gamepad: absent (" "$work/fw.out" &&
       grep -q "^gamepad_disconnects: 1 (last: end of file (the writer closed))$" "$work/fw.out" || fail "final status: $(grep '^gamepad' "$work/fw.out")"

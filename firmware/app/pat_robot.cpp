@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -61,12 +60,17 @@ void describeApplied(char* out, std::size_t size, const control::VelocityCommand
   const std::uint8_t bits[3] = {control::kAxisVx, control::kAxisVy, control::kAxisYaw};
   bool open = false;
   for (int i = 0; i < 3 && n > 0 && static_cast<std::size_t>(n) < size; ++i) {
-    const char* what = (st.clamped_axes & bits[i]) != 0 ? "clamped from" : (st.deadband_axes & bits[i]) != 0 ? "inside the deadband:" : nullptr;
+    const char* what = (st.clamped_axes & bits[i]) != 0    ? "clamped from"
+                       : (st.deadband_axes & bits[i]) != 0 ? "inside the deadband:"
+                                                            : nullptr;
     if (what == nullptr) continue;
-    n += std::snprintf(out + n, size - static_cast<std::size_t>(n), "%s%s %s %g", open ? "; " : " (", names[i], what, asked[i]);
+    n += std::snprintf(out + n, size - static_cast<std::size_t>(n), "%s%s %s %g", open ? "; " : " (", names[i], what,
+                       asked[i]);
     open = true;
   }
-  if (open && n > 0 && static_cast<std::size_t>(n) < size) std::snprintf(out + n, size - static_cast<std::size_t>(n), ")");
+  if (open && n > 0 && static_cast<std::size_t>(n) < size) {
+    std::snprintf(out + n, size - static_cast<std::size_t>(n), ")");
+  }
 }
 
 }  // namespace
@@ -155,9 +159,9 @@ std::string PatRobot::startUp(std::string& report) {
   }
   service_.start();
   gamepad_.start();
-  report += TakesVelocityCommand<Controller>
-                ? "\nwalking command: handed to the controller (setVelocityCommand)"
-                : "\nwalking command: shaped and logged here; the controller has no setVelocityCommand yet, so Pat steps in place";
+  report += TakesVelocityCommand<Controller> ? "\nwalking command: handed to the controller (setVelocityCommand)"
+                                             : "\nwalking command: shaped and logged here; the controller has no "
+                                               "setVelocityCommand yet, so Pat steps in place";
   return {};
 }
 
@@ -390,14 +394,16 @@ void PatRobot::takeWalkCommand(const OperatorMessage& m, const char*& refusal) {
   }
   const double period_s = 1e-6 * config_.period_us;
   const double now = static_cast<double>(tick_ - state_entry_tick_) * period_s;
-  const control::VelocityCommandInput request{m.vx, m.vy, m.wz, std::isinf(m.duration) ? m.duration : now + m.duration};
+  const double valid_until = std::isinf(m.duration) ? m.duration : now + m.duration;
+  const control::VelocityCommandInput request{m.vx, m.vy, m.wz, valid_until};
   refusal = velocity_source_.walk(request, teleop_.output().commanding);
   if (refusal != nullptr) return;
   control::VelocityCommandStatus st;
   const control::ShapedVelocityCommand target = control::velocityCommandTarget(config_.walk_limits, request, now, st);
   describeApplied(record_.command_result.data(), record_.command_result.size(), request, target, st);
   if (std::isinf(m.duration)) {
-    teleop_events_.add(tick_, "pat-ctl walk %g %g %g until replaced: %s", m.vx, m.vy, m.wz, record_.command_result.data());
+    teleop_events_.add(tick_, "pat-ctl walk %g %g %g until replaced: %s", m.vx, m.vy, m.wz,
+                       record_.command_result.data());
   } else {
     teleop_events_.add(tick_, "pat-ctl walk %g %g %g for %g s: %s", m.vx, m.vy, m.wz, m.duration,
                        record_.command_result.data());
@@ -412,7 +418,9 @@ void PatRobot::takeGamepad() {
   const GamepadTeleopOutput& pad = teleop_.update(snap, tick_, hal::rt::MonotonicClock::nowNs());
   if (config_.gamepad.kind == GamepadDeviceKind::kNone) return;
   if (pad.connected_now) teleop_events_.add(tick_, "gamepad connected: %s", snap.name.data());
-  if (pad.disconnected_now) teleop_events_.add(tick_, "gamepad disconnected (%llu so far)", static_cast<unsigned long long>(snap.disconnects));
+  if (pad.disconnected_now) {
+    teleop_events_.add(tick_, "gamepad disconnected (%llu so far)", static_cast<unsigned long long>(snap.disconnects));
+  }
   if (pad.fault_now) {
     teleop_events_.add(tick_, "gamepad: garbage in the event stream (%llu faults): the dead-man must be pressed again",
                        static_cast<unsigned long long>(snap.faults));
@@ -422,9 +430,10 @@ void PatRobot::takeGamepad() {
   // Lost while commanding the robot: zero velocity (velocity_source_ does it in actStep), then the reaction.
   if (pad.loss != TeleopLoss::kNone && in_step && velocity_source_.source() == CommandSource::kGamepad) {
     const bool lost = pad.loss != TeleopLoss::kReleased;
-    const char* reaction = !lost || config_.gamepad.on_loss == GamepadLossReaction::kStep ? "zero velocity, stepping in place"
-                           : config_.gamepad.on_loss == GamepadLossReaction::kStop     ? "zero velocity, stop"
-                                                                                        : "zero velocity, damping";
+    const GamepadLossReaction on_loss = lost ? config_.gamepad.on_loss : GamepadLossReaction::kStep;
+    const char* reaction = on_loss == GamepadLossReaction::kStep   ? "zero velocity, stepping in place"
+                           : on_loss == GamepadLossReaction::kStop ? "zero velocity, stop"
+                                                                   : "zero velocity, damping";
     if (pad.loss == TeleopLoss::kStale) {
       teleop_events_.add(tick_, "gamepad: %s (no report from its reader for %lld ms): %s", toString(pad.loss),
                          static_cast<long long>(teleop_.reportAgeNs() / 1'000'000), reaction);
@@ -434,9 +443,9 @@ void PatRobot::takeGamepad() {
     } else {
       teleop_events_.add(tick_, "gamepad: %s: %s", toString(pad.loss), reaction);
     }
-    if (lost && config_.gamepad.on_loss == GamepadLossReaction::kStop) {
+    if (on_loss == GamepadLossReaction::kStop) {
       static_cast<void>(lifecycle_.request(OperatorCommand::kStop, tick_, false, "gamepad lost"));
-    } else if (lost && config_.gamepad.on_loss == GamepadLossReaction::kDamp) {
+    } else if (on_loss == GamepadLossReaction::kDamp) {
       static_cast<void>(lifecycle_.request(OperatorCommand::kDamp, tick_, false, "gamepad lost"));
     }
   }
@@ -588,7 +597,9 @@ void PatRobot::handVelocityCommand() {
     ++velocity_requests_;
   }
   switch (velocity_source_.event()) {
-    case SourceEvent::kPadTookOver: teleop_events_.add(tick_, "gamepad: dead-man pressed: the pad commands the velocity"); break;
+    case SourceEvent::kPadTookOver:
+      teleop_events_.add(tick_, "gamepad: dead-man pressed: the pad commands the velocity");
+      break;
     case SourceEvent::kPadTookFromCtl:
       teleop_events_.add(tick_, "gamepad: dead-man pressed: the pad takes the command from pat-ctl walk");
       break;
@@ -781,9 +792,11 @@ void PatRobot::publishRecord() {
   const control::ShapedVelocityCommand& shaped = command_preview_.output();
   const control::VelocityCommandStatus& shaping = command_preview_.status();
   r.command_source = static_cast<std::uint8_t>(velocity_source_.source());
-  r.command_request = stepping ? std::array<double, 3>{request.vx, request.vy, request.yaw_rate} : std::array<double, 3>{};
+  r.command_request = stepping ? std::array<double, 3>{request.vx, request.vy, request.yaw_rate}
+                               : std::array<double, 3>{};
   r.command_valid_until = stepping ? request.valid_until : 0.0;
-  r.command_shaped = stepping ? std::array<double, 3>{shaped.vx, shaped.vy, shaped.yaw_rate} : std::array<double, 3>{};
+  r.command_shaped = stepping ? std::array<double, 3>{shaped.vx, shaped.vy, shaped.yaw_rate}
+                              : std::array<double, 3>{};
   r.command_clamped_axes = stepping ? shaping.clamped_axes : 0;
   r.command_deadband_axes = stepping ? shaping.deadband_axes : 0;
   r.command_stale = stepping && shaping.stale;

@@ -167,6 +167,14 @@ std::string PatRobot::startUp(std::string& report) {
 
 bool PatRobot::busActive() const { return bus_open_; }
 
+// The controller's clock this tick, computed as the controller computes it from the sensor frame's timestamp
+// (1e-9 x ticks-in-STEP x period in ns), so that a request's valid_until is compared with the same number on both
+// sides, to the last bit.
+double PatRobot::controllerTime() const {
+  const std::int64_t period_ns = static_cast<std::int64_t>(config_.period_us) * 1000;
+  return 1e-9 * static_cast<double>((tick_ - state_entry_tick_) * period_ns);
+}
+
 double PatRobot::secondsInState() const {
   return static_cast<double>(tick_ - state_entry_tick_) * 1e-6 * config_.period_us;
 }
@@ -392,8 +400,7 @@ void PatRobot::takeWalkCommand(const OperatorMessage& m, const char*& refusal) {
     refusal = "not stepping yet (the controller starts stepping step.start_delay after STEP)";
     return;
   }
-  const double period_s = 1e-6 * config_.period_us;
-  const double now = static_cast<double>(tick_ - state_entry_tick_) * period_s;
+  const double now = controllerTime();
   const double valid_until = std::isinf(m.duration) ? m.duration : now + m.duration;
   const control::VelocityCommandInput request{m.vx, m.vy, m.wz, valid_until};
   refusal = velocity_source_.walk(request, teleop_.output().commanding);
@@ -587,7 +594,7 @@ void PatRobot::actStep() {
 // when it changed, and the firmware's own shaping of it (the command Pat follows, for the status and the log).
 void PatRobot::handVelocityCommand() {
   const double period_s = 1e-6 * config_.period_us;
-  const double now = static_cast<double>(tick_ - state_entry_tick_) * period_s;
+  const double now = controllerTime();
   const GamepadTeleopOutput& pad = teleop_.output();
   // While the pad commands, its request is renewed every tick for gamepad.timeout_ms: the firmware judges the pad
   // (and hands zero the tick it stops); the controller's own timeout is the second line of defence.

@@ -87,6 +87,7 @@ class PatRobot {
   void publishRecord();
   [[nodiscard]] bool busActive() const;
   [[nodiscard]] double secondsInState() const;
+  [[nodiscard]] double controllerTime() const;
 
   RobotConfig config_;
   control::LocomotionConfig controller_config_;

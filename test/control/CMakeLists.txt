@@ -53,3 +53,5 @@ target_link_libraries(crossing_probe PRIVATE rmpwbc::locomotion_config rmpwbc::p
 # Development probe (not a test): which crossed stances the legs' capsules allow; see crossing_geometry_probe.cpp.
 add_executable(crossing_geometry_probe crossing_geometry_probe.cpp)
 target_link_libraries(crossing_geometry_probe PRIVATE rmpwbc::pat_scenarios)
+# The walking command's shaper: clamp, deadband, timeout, rate limit, rejected input, bit-identical repeated runs.
+rmpwbc_add_test(test_velocity_command SOURCES test_velocity_command.cpp LIBS rmpwbc::velocity_command LABELS control)

@@ -9,3 +9,10 @@ rmpwbc_add_test(test_candump_log SOURCES test_candump_log.cpp LIBS rmpwbc::hal_c
                 LABELS hal)
 rmpwbc_add_test(test_process_transports SOURCES test_process_transports.cpp
                 LIBS rmpwbc::hal_unixcan rmpwbc::hal_imu rmpwbc::hal_mocap rmpwbc::hal_rt LABELS hal)
+# The gamepad reader (hal/gamepad/): event streams, garbage and resynchronisation, pipes and socketpairs as pads,
+# a flood in bounded polls, discovery.
+rmpwbc_add_test(test_gamepad SOURCES test_gamepad_stream.cpp test_gamepad_reader.cpp LIBS rmpwbc::hal_gamepad
+                LABELS hal)
+# A virtual gamepad through /dev/uinput for the kernel test bench (scripts/kernel-test/steps/60-gamepad.sh).
+add_executable(uinput_gamepad uinput_gamepad.cpp)
+target_link_libraries(uinput_gamepad PRIVATE rmpwbc_options rmpwbc::hal_gamepad)

@@ -83,10 +83,7 @@ PatRobot::PatRobot(RobotConfig config)
       commands_(std::make_unique<CommandRing>()),
       service_(config_, *records_, *commands_),
       gamepad_(config_.gamepad) {
-  teleop_.configure(config_.gamepad, config_.walk_limits, config_.period_us);
-  if (const char* error = command_preview_.setLimits(config_.walk_limits)) {
-    throw std::runtime_error(config_.origin + ": [walk]: " + error);
-  }
+  teleop_.configure(config_.gamepad, controller_config_.walk, config_.period_us);
   overrun_guard_ = OverrunGuard(OverrunLimits{static_cast<std::uint32_t>(config_.max_missed_deadlines),
                                               static_cast<std::uint32_t>(config_.max_consecutive_overruns)});
   if (const char* error = controller_->setConfig(controller_config_)) {
@@ -406,7 +403,7 @@ void PatRobot::takeWalkCommand(const OperatorMessage& m, const char*& refusal) {
   refusal = velocity_source_.walk(request, teleop_.output().commanding);
   if (refusal != nullptr) return;
   control::VelocityCommandStatus st;
-  const control::ShapedVelocityCommand target = control::velocityCommandTarget(config_.walk_limits, request, now, st);
+  const control::ShapedVelocityCommand target = control::velocityCommandTarget(controller_config_.walk, request, now, st);
   describeApplied(record_.command_result.data(), record_.command_result.size(), request, target, st);
   if (std::isinf(m.duration)) {
     teleop_events_.add(tick_, "pat-ctl walk %g %g %g until replaced: %s", m.vx, m.vy, m.wz,
@@ -534,7 +531,6 @@ void PatRobot::enterState() {
                        toString(lifecycle_.state()));
   }
   velocity_source_.reset();
-  command_preview_.reset();
   switch (lifecycle_.state()) {
     case LifecycleState::kHold: {
       std::array<double, kJoints> from{};
@@ -590,10 +586,9 @@ void PatRobot::actStep() {
   }
 }
 
-// The walking command of this tick: who commands (velocity_command_source.hpp), the request handed to the controller
-// when it changed, and the firmware's own shaping of it (the command Pat follows, for the status and the log).
+// The walking command of this tick: who commands (velocity_command_source.hpp) and the request handed to the
+// controller when it changed; the controller shapes it (its status says what Pat follows).
 void PatRobot::handVelocityCommand() {
-  const double period_s = 1e-6 * config_.period_us;
   const double now = controllerTime();
   const GamepadTeleopOutput& pad = teleop_.output();
   // While the pad commands, its request is renewed every tick for gamepad.timeout_ms: the firmware judges the pad
@@ -616,7 +611,6 @@ void PatRobot::handVelocityCommand() {
     case SourceEvent::kPadStopped:  // said by takeGamepad with the reason (a pad lost outside STEP never commanded)
     case SourceEvent::kNone: break;
   }
-  command_preview_.update(velocity_source_.request(), now, period_s);
 }
 
 void PatRobot::exchangeMpc() {
@@ -796,8 +790,9 @@ void PatRobot::publishRecord() {
 
   const bool stepping = lifecycle_.state() == LifecycleState::kStep;
   const control::VelocityCommandInput& request = velocity_source_.request();
-  const control::ShapedVelocityCommand& shaped = command_preview_.output();
-  const control::VelocityCommandStatus& shaping = command_preview_.status();
+  // What the controller follows: its own shaping of the request (the simulator's and the robot's alike).
+  const control::ShapedVelocityCommand& shaped = controller_->status().walk;
+  const control::VelocityCommandStatus& shaping = controller_->status().walk_status;
   r.command_source = static_cast<std::uint8_t>(velocity_source_.source());
   r.command_request = stepping ? std::array<double, 3>{request.vx, request.vy, request.yaw_rate}
                                : std::array<double, 3>{};

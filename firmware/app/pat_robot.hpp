@@ -110,9 +110,6 @@ class PatRobot {
   GamepadService gamepad_;                 // the pad's reader thread (gamepad.device = none: never started)
   GamepadTeleop teleop_;                   // what the pad means, per tick, on this thread
   VelocityCommandSource velocity_source_;  // who commands the walking velocity (STEP)
-  // The same shaping the controller applies to the request (same class, limits and ticks), for the status and the
-  // log: the command Pat follows.
-  control::VelocityCommandShaper command_preview_;
   TeleopEventLog teleop_events_;
   std::uint64_t velocity_requests_ = 0;
 

@@ -210,18 +210,6 @@ RobotConfig parseRobotConfig(const std::string& text, const std::string& origin)
   c.damping_kd = r.number("stop.damping_kd", 0.1, 5.0);
   c.damping_duration = r.number("stop.damping_duration", 0.0, 10.0);
 
-  // The walking command's limits. Pat's 0.6 s gait and leg length bound what it can follow: these ranges only refuse
-  // typos; what Pat reaches is the controller's to show (pat-sim walk). firmware/app/README.md, "Driving Pat".
-  control::VelocityCommandLimits& w = c.walk_limits;
-  w.max_vx_forward = r.number("walk.max_vx_forward", 0.0, 2.0);
-  w.max_vx_backward = r.number("walk.max_vx_backward", 0.0, 2.0);
-  w.max_vy = r.number("walk.max_vy", 0.0, 2.0);
-  w.max_yaw_rate = r.number("walk.max_yaw_rate", 0.0, 3.0);
-  w.deadband_linear = r.number("walk.deadband_linear", 0.0, 0.5);
-  w.deadband_yaw = r.number("walk.deadband_yaw", 0.0, 0.5);
-  w.max_linear_accel = r.number("walk.max_linear_accel", 0.01, 10.0);
-  w.max_yaw_accel = r.number("walk.max_yaw_accel", 0.01, 10.0);
-  if (const char* e = w.validate()) throw ConfigError(origin + ": [walk]: " + e);
 
   GamepadConfig& g = c.gamepad;
   parseGamepadDevice(r.text("gamepad.device", "none, /dev/input/eventN or name:<device name>"), origin, g);

@@ -76,9 +76,6 @@ struct RobotConfig {
   // [step]
   double step_start_delay = 0.1;           // s after STEP starts until the step-in-place command
 
-  // [walk]: the limits of the operator's walking command (pat-ctl walk, the gamepad): per-axis maxima, deadbands,
-  // acceleration limits (firmware/control/velocity_command.hpp)
-  control::VelocityCommandLimits walk_limits{};
 
   // [gamepad]: the operator's pad and its mapping (gamepad_config.hpp)
   GamepadConfig gamepad{};

@@ -7,7 +7,7 @@ target_link_libraries(rmpwbc_loop_runner INTERFACE rmpwbc_options rmpwbc::io)
 add_library(rmpwbc_locomotion INTERFACE)
 add_library(rmpwbc::locomotion ALIAS rmpwbc_locomotion)
 target_link_libraries(rmpwbc_locomotion INTERFACE rmpwbc_options rmpwbc::io rmpwbc::estimation rmpwbc::safety
-                      rmpwbc::gait rmpwbc::planning rmpwbc::mpc rmpwbc::wbc)
+                      rmpwbc::gait rmpwbc::planning rmpwbc::mpc rmpwbc::wbc rmpwbc::velocity_command)
 
 # Pat's whole-body controller and locomotion controller, each instantiated once (their headers say why).
 add_library(rmpwbc_pat_whole_body_controller STATIC pat_whole_body_controller.cpp)

@@ -20,6 +20,7 @@
 
 #include "firmware/control/locomotion_config.hpp"
 #include "firmware/control/mpc_handoff.hpp"
+#include "firmware/control/velocity_command.hpp"
 #include "firmware/control/walk_command.hpp"
 #include "firmware/estimation/euler_zyx.hpp"
 #include "firmware/estimation/state_estimator.hpp"
@@ -68,8 +69,8 @@ struct LocomotionStatus {
   safety::FaultReason fault = safety::FaultReason::kNone;
   std::int64_t swing_count = 0;
   // Walking: the shaped body-frame command the reference integrates, and the reference's heading.
-  WalkCommand walk{};
-  WalkCommandStatus walk_status{};
+  ShapedVelocityCommand walk{};
+  VelocityCommandStatus walk_status{};
   double reference_yaw = 0.0;                         // rad
   Eigen::Vector2d reference_position = Eigen::Vector2d::Zero();  // m, world
 };
@@ -99,16 +100,16 @@ class BipedLocomotionController {
   // end walking.
   void command(const gait::GaitCommand& command) {
     pending_command_ = command;
+    constexpr double kForever = std::numeric_limits<double>::infinity();
     if (command.type == gait::CommandType::kWalk) {
-      walk_.setInput(WalkCommand{command.velocity.x(), command.velocity.y(), command.yaw_rate,
-                                 std::numeric_limits<double>::infinity()});
+      walk_input_ = VelocityCommandInput{command.velocity.x(), command.velocity.y(), command.yaw_rate, kForever};
     } else if (command.type != gait::CommandType::kNone) {
-      walk_.setInput(WalkCommand{0.0, 0.0, 0.0, -std::numeric_limits<double>::infinity()});
+      walk_input_ = VelocityCommandInput{0.0, 0.0, 0.0, kForever};
     }
   }
   // A streamed velocity command (gamepad, pat-ctl walk --for): valid until its time on the controller clock, then
   // the controller ramps to stepping in place. Does not start stepping by itself.
-  void setVelocityCommand(const WalkCommand& command) { walk_.setInput(command); }
+  void setVelocityCommand(const VelocityCommandInput& command) { walk_input_ = command; }
   // Comparison runs: use this state instead of the estimator's on the next tick (e.g. the simulator's truth).
   void overrideState(const typename Robot::ConfigVector& q, const typename Robot::TangentVector& v) {
     override_q_ = q;
@@ -201,6 +202,7 @@ class BipedLocomotionController {
     status_.mpc_late_results = 0;
     reference_initialized_ = false;
     walk_.reset();
+    walk_input_ = VelocityCommandInput{0.0, 0.0, 0.0, std::numeric_limits<double>::infinity()};
     reference_yaw_ = 0.0;
     ground_height_ = 0.0;
     was_in_contact_ = {true, true};
@@ -238,12 +240,12 @@ class BipedLocomotionController {
     // Walking starts after the weight shift: until then the command waits (the shaper is not advanced, so its
     // output starts from rest when stepping does).
     const bool walking = gs.stepping && gs.phase != gait::PhaseKind::kWeightShift;
-    const WalkCommand& v = walking ? walk_.update(gs.time, dt) : walk_.output();
+    const ShapedVelocityCommand& v = walking ? walk_.update(walk_input_, gs.time, dt) : walk_.output();
     status_.walk = v;
     status_.walk_status = walk_.status();
     reference_yaw_ += dt * v.yaw_rate;
     const double yaw_lead = std::remainder(reference_yaw_ - e.yaw, 2.0 * 3.14159265358979323846);
-    const double max_yaw_lead = config_.walk.max_reference_yaw_lead;
+    const double max_yaw_lead = config_.walk_reference.max_yaw_lead;
     if (std::abs(yaw_lead) > max_yaw_lead) reference_yaw_ = e.yaw + std::copysign(max_yaw_lead, yaw_lead);
     const double cy = std::cos(reference_yaw_);
     const double sy = std::sin(reference_yaw_);
@@ -260,8 +262,8 @@ class BipedLocomotionController {
       const Eigen::Vector2d across(-along.y(), along.x());
       const Eigen::Vector2d com = data_.com_position.template head<2>();
       const Eigen::Vector2d d = reference_xy_ - com;
-      const double a = std::clamp(d.dot(along), -config_.walk.max_reference_lag, config_.walk.max_reference_lead);
-      const double b = std::clamp(d.dot(across), -config_.walk.max_reference_lead, config_.walk.max_reference_lead);
+      const double a = std::clamp(d.dot(along), -config_.walk_reference.max_lag, config_.walk_reference.max_lead);
+      const double b = std::clamp(d.dot(across), -config_.walk_reference.max_lead, config_.walk_reference.max_lead);
       reference_xy_ = com + a * along + b * across;
     }
     status_.reference_yaw = reference_yaw_;
@@ -615,7 +617,8 @@ class BipedLocomotionController {
   std::array<double, kJoints> joint_reference_qd_{};
   Eigen::Vector2d reference_xy_ = Eigen::Vector2d::Zero();
   double reference_yaw_ = 0.0;                                  // rad, the walking reference's heading
-  WalkCommandShaper walk_{};
+  VelocityCommandShaper walk_{};
+  VelocityCommandInput walk_input_{0.0, 0.0, 0.0, std::numeric_limits<double>::infinity()};
   Eigen::Vector2d walk_velocity_world_ = Eigen::Vector2d::Zero();  // m/s, the shaped command in the world frame
   // The weight shift before the first step (its path is planned on its first tick).
   static constexpr double kWeightShiftPathFraction = 0.6;
@@ -719,7 +722,8 @@ const char* BipedLocomotionController<Robot, kMaxCollisionPairs, kMpcHorizon>::a
       !std::isfinite(c.tvr_replan_velocity_error) || !std::isfinite(c.tvr_replan_min_time)) {
     return "tvr replan_velocity_error and replan_min_time must be finite and >= 0";
   }
-  if (const char* e = validate(c.walk)) return e;
+  if (const char* e = c.walk.validate()) return e;
+  if (const char* e = c.walk_reference.validate()) return e;
   if (c.mpc_period_ticks < 1) return "mpc_period_ticks must be >= 1";
   // One request in flight at a time: a result must be due before the next request is posted.
   if (c.mpc_latency_ticks < 0 || c.mpc_latency_ticks >= c.mpc_period_ticks) {
@@ -745,6 +749,7 @@ const char* BipedLocomotionController<Robot, kMaxCollisionPairs, kMpcHorizon>::a
   estimator_.setSettings(c.estimator);
   walk_.setLimits(c.walk);
   walk_.reset();
+  walk_input_ = VelocityCommandInput{0.0, 0.0, 0.0, std::numeric_limits<double>::infinity()};
   supervisor_.setLimits(c.safety);
   std::array<double, kJoints> velocity_limits{};
   for (int j = 0; j < kJoints; ++j) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "firmware/control/velocity_command.hpp"
 #include "firmware/control/walk_command.hpp"
 #include "firmware/estimation/state_estimator.hpp"
 #include "firmware/gait/gait_types.hpp"
@@ -44,8 +45,10 @@ struct LocomotionConfig {
   double tvr_replan_velocity_error = 0.0;  // m/s; 0: plan once per swing
   double tvr_replan_min_time = 0.05;       // s; no replanning closer than this to touchdown
   // Walking: the operator's body-frame velocity command (vx forward, vy left, yaw rate) is limited, rate-limited
-  // and timed out (WalkCommandLimits), then integrated into the reference the planner and the MPC track.
-  WalkCommandLimits walk{};
+  // and timed out (velocity_command.hpp), then integrated into the reference the planner and the MPC track, which
+  // is held near the measured robot (walk_command.hpp).
+  VelocityCommandLimits walk{};
+  WalkReferenceLimits walk_reference{};
   wbc::WbcConfig wbc{};
   estimation::EstimatorSettings estimator{};
   safety::SafetyLimits safety{};

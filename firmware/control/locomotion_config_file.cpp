@@ -60,18 +60,18 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
       f.getDouble("tvr.replan_velocity_error", c.tvr_replan_velocity_error, 0.0, 10.0);
   c.tvr_replan_min_time = f.getDouble("tvr.replan_min_time", c.tvr_replan_min_time, 0.0, 1.0);
   // [walk]
-  c.walk.max_forward = f.getDouble("walk.max_forward", c.walk.max_forward, 0.0, 3.0);
-  c.walk.max_backward = f.getDouble("walk.max_backward", c.walk.max_backward, 0.0, 3.0);
-  c.walk.max_lateral = f.getDouble("walk.max_lateral", c.walk.max_lateral, 0.0, 3.0);
+  c.walk.max_vx_forward = f.getDouble("walk.max_vx_forward", c.walk.max_vx_forward, 0.0, 10.0);
+  c.walk.max_vx_backward = f.getDouble("walk.max_vx_backward", c.walk.max_vx_backward, 0.0, 10.0);
+  c.walk.max_vy = f.getDouble("walk.max_vy", c.walk.max_vy, 0.0, 10.0);
   c.walk.max_yaw_rate = f.getDouble("walk.max_yaw_rate", c.walk.max_yaw_rate, 0.0, 10.0);
   c.walk.deadband_linear = f.getDouble("walk.deadband_linear", c.walk.deadband_linear, 0.0, 1.0);
   c.walk.deadband_yaw = f.getDouble("walk.deadband_yaw", c.walk.deadband_yaw, 0.0, 1.0);
-  c.walk.max_linear_accel = f.getDouble("walk.max_linear_accel", c.walk.max_linear_accel, 1e-3, 20.0);
-  c.walk.max_yaw_accel = f.getDouble("walk.max_yaw_accel", c.walk.max_yaw_accel, 1e-3, 50.0);
-  c.walk.max_reference_lead = f.getDouble("walk.max_reference_lead", c.walk.max_reference_lead, 0.0, 2.0);
-  c.walk.max_reference_lag = f.getDouble("walk.max_reference_lag", c.walk.max_reference_lag, 0.0, 2.0);
-  c.walk.max_reference_yaw_lead =
-      f.getDouble("walk.max_reference_yaw_lead", c.walk.max_reference_yaw_lead, 0.0, 3.2);
+  c.walk.max_linear_accel = f.getDouble("walk.max_linear_accel", c.walk.max_linear_accel, 1e-3, 100.0);
+  c.walk.max_yaw_accel = f.getDouble("walk.max_yaw_accel", c.walk.max_yaw_accel, 1e-3, 100.0);
+  c.walk_reference.max_lead = f.getDouble("walk.max_reference_lead", c.walk_reference.max_lead, 0.0, 2.0);
+  c.walk_reference.max_lag = f.getDouble("walk.max_reference_lag", c.walk_reference.max_lag, 0.0, 2.0);
+  c.walk_reference.max_yaw_lead =
+      f.getDouble("walk.max_reference_yaw_lead", c.walk_reference.max_yaw_lead, 0.0, 3.2);
   // [swing]
   c.swing.apex_height = f.getDouble("swing.apex_height", c.swing.apex_height, 0.0, 0.5);
   c.swing.min_replan_time = f.getDouble("swing.min_replan_time", c.swing.min_replan_time, 0.0, 1.0);

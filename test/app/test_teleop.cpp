@@ -383,22 +383,17 @@ std::string shipped(const char* name) {
   return s.str();
 }
 
-// `key = value` replaced in the text (the first line that starts with the key in [walk] or after it: the gamepad's
-// `device` is not the IMU's), for one bad value at a time.
+// `key = value` replaced in the text (the first line that starts with the key in [gamepad] or after it: the
+// gamepad's `device` is not the IMU's), for one bad value at a time.
 std::string with(const std::string& text, const std::string& key, const std::string& value) {
-  const auto at = text.find("\n" + key + " = ", text.find("\n[walk]"));
+  const auto at = text.find("\n" + key + " = ", text.find("\n[gamepad]"));
   EXPECT_NE(at, std::string::npos) << key;
   const auto end = text.find('\n', at + 1);
   return text.substr(0, at + 1) + key + " = " + value + text.substr(end);
 }
 
-TEST(RobotConfig, TheShippedWalkLimitsAndPadMappingAreTheIssuesAndAnXboxPads) {
+TEST(RobotConfig, TheShippedPadMappingIsAnXboxPads) {
   const RobotConfig robot = parseRobotConfig(shipped("pat-robot.cfg"), "pat-robot.cfg");
-  EXPECT_EQ(robot.walk_limits.max_vx_forward, 0.3);
-  EXPECT_EQ(robot.walk_limits.max_vx_backward, 0.2);
-  EXPECT_EQ(robot.walk_limits.max_vy, 0.15);
-  EXPECT_EQ(robot.walk_limits.max_yaw_rate, 0.5);
-  EXPECT_EQ(robot.walk_limits.validate(), nullptr);
   const GamepadConfig& g = robot.gamepad;
   EXPECT_EQ(g.kind, GamepadDeviceKind::kName);
   EXPECT_EQ(g.target, "Microsoft X-Box 360 pad");
@@ -417,10 +412,9 @@ TEST(RobotConfig, TheShippedWalkLimitsAndPadMappingAreTheIssuesAndAnXboxPads) {
   EXPECT_EQ(g.damp[1], BTN_MODE);
   EXPECT_EQ(g.on_loss, GamepadLossReaction::kStep);
   EXPECT_EQ(g.silence_ms, 0);
-  // The HIL robot: the same limits and mapping, no pad unless a scenario gives it one.
+  // The HIL robot: the same mapping, no pad unless a scenario gives it one.
   const RobotConfig hil = parseRobotConfig(shipped("pat-robot-hil.cfg"), "pat-robot-hil.cfg");
   EXPECT_EQ(hil.gamepad.kind, GamepadDeviceKind::kNone);
-  EXPECT_EQ(hil.walk_limits.max_linear_accel, robot.walk_limits.max_linear_accel);
   EXPECT_EQ(hil.gamepad.deadman, robot.gamepad.deadman);
   EXPECT_EQ(robot.gamepad.timeout_ms, 200);
   EXPECT_GE(hil.gamepad.timeout_ms, robot.gamepad.timeout_ms);  // lockstep on a loaded desktop: more slack
@@ -440,13 +434,9 @@ TEST(RobotConfig, GamepadDevicesButtonsAndReactionsParse) {
   EXPECT_EQ(parseRobotConfig(with(text, "wz.axis", "0x04"), "r").gamepad.axes[2].code, ABS_RY);
 }
 
-TEST(RobotConfig, BadWalkAndGamepadValuesNameTheirKey) {
+TEST(RobotConfig, BadGamepadValuesNameTheirKey) {
   const std::string text = shipped("pat-robot.cfg");
   const std::vector<std::array<std::string, 3>> bad = {
-      {"max_vx_forward", "-0.1", "walk.max_vx_forward"},
-      {"max_yaw_rate", "nan", "walk.max_yaw_rate"},
-      {"max_linear_accel", "0", "walk.max_linear_accel"},
-      {"deadband_linear", "1", "walk.deadband_linear"},
       {"device", "event3", "gamepad.device"},
       {"device", "name:", "gamepad.device"},
       {"timeout_ms", "10", "gamepad.timeout_ms"},

@@ -814,7 +814,6 @@ SCRIPT
     try "bad motor direction" 's/^left_knee.direction = 1/left_knee.direction = 0/' "motors.left_knee.direction"
     try "duplicate motor id" 's/^right_knee.id = 6/right_knee.id = 5/' "motors."
     try "MPC priority above control" 's/^mpc_priority = 60/mpc_priority = 90/' "realtime.mpc_priority"
-    try "negative walking limit" 's/^max_vy = 0.15 .*/max_vy = -0.1/' "walk.max_vy: -0.1 is outside the allowed range"
     try "bad gamepad device" 's/^device = none .*/device = event3/' "gamepad.device: 'event3' is not none, an absolute path"
     try "unknown gamepad axis" 's/^wz.axis = .*/wz.axis = ABS_JOY/' "gamepad.wz.axis: 'ABS_JOY' is not an absolute axis"
     try "a button with two meanings" 's/^stop = BTN_EAST .*/stop = BTN_TL/' "gamepad.stop: BTN_TL is already gamepad.deadman"

@@ -93,7 +93,13 @@ INSTANTIATE_TEST_SUITE_P(
         UsageCase{"sweep --config /dev/zero", "/dev/zero: is not a regular file"},
         UsageCase{"step --config /nonexistent.cfg", "/nonexistent.cfg: cannot open configuration file"},
         // Scenario selection.
-        UsageCase{"", "A subcommand is required"}, UsageCase{"walk", "unknown scenario 'walk' (available: step, push, stand, hil, sweep"},
+        UsageCase{"", "A subcommand is required"},
+        UsageCase{"run", "unknown scenario 'run' (available: step, walk, push, stand, hil, sweep"},
+        // Walking commands.
+        UsageCase{"walk --vx abc", "--vx: 'abc' is not a finite number"},
+        UsageCase{"walk --yaw-rate nan", "--yaw-rate: 'nan' is not a finite number"},
+        UsageCase{"walk --vx 0.1 --profile x.csv", "--vx excludes --profile"},
+        UsageCase{"walk --profile /nonexistent/course.csv", "--profile: /nonexistent/course.csv: cannot be read"},
         UsageCase{"--seed 3 step", "--seed"}),
     [](const ::testing::TestParamInfo<UsageCase>& param_info) {
       std::string name = std::to_string(param_info.index) + "_";

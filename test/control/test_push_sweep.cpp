@@ -32,8 +32,8 @@ namespace gait = rmpwbc::gait;
 
 std::string patConfig() { return std::string(RMPWBC_SOURCE_DIR) + "/sim_host/config/pat.cfg"; }
 
-// 20 N is a nudge; 100 N backward-right in the right swing (with pat.cfg as tuned) is recovered only by a crossing
-// step, so the two strategies part ways and the ratios are not trivially 1. The test does not depend on that.
+// 20 N is a nudge; 100 N backward-right in the right swing (with pat.cfg as tuned) is recovered by the proposed
+// strategy and not by the baseline (seed 1), so the two strategies part ways and the ratios are not trivially 1. The test does not depend on that.
 PushSweep tinySweep() {
   PushSweep s;
   s.forces = {20.0, 100.0};
@@ -112,7 +112,7 @@ TEST_F(TinyPushSweep, ResultsAreTheSameOnOneAndTwoThreads) {
 
 TEST_F(TinyPushSweep, TrialEqualsTheSinglePushScenarioWithTheSameSeed) {
   // The sweep's promise: any row can be re-run with pat-sim push and the same seed.
-  const PushTrialResult& r = (*one_thread_)[3];
+  const PushTrialResult& r = (*one_thread_)[2];  // 100 N, baseline
   LocomotionScenarioOptions o;
   o.scenario = "push";
   o.config_path = patConfig();
@@ -128,7 +128,7 @@ TEST_F(TinyPushSweep, TrialEqualsTheSinglePushScenarioWithTheSameSeed) {
   ASSERT_EQ(o.time_after_fall, 0.5);
   ASSERT_EQ(pushTrialOptions(*plan_, r.trial).time_after_fall, 0.0);
   const LocomotionScenarioResult single = runLocomotionScenario(o);
-  EXPECT_TRUE(r.fallen) << "trial 3 (100 N) was meant to fall, so that the runs differ in length: " << describe(r);
+  EXPECT_TRUE(r.fallen) << "trial 2 (100 N, baseline) was meant to fall, so that the runs differ in length: " << describe(r);
   EXPECT_GT(single.simulated_time, single.fall_time + 0.45);
   EXPECT_EQ(single.success(), r.success) << describe(r);
   EXPECT_EQ(single.fallen, r.fallen);

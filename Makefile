@@ -36,7 +36,7 @@ TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_sim_world test_sim
               test_process_transports
 TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport
 
-.PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep sweep hil \
+.PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep collision-tune sweep hil \
         bench-firmware kernel-test package package-test deploy
 
 all: build
@@ -46,6 +46,7 @@ help:
 	@echo "make test        set up, build and run the whole test suite"
 	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
 	@echo "make collision-sweep  Mini Cheetah's high-speed self-collision sweep (paper Fig. 5/6) into out/collision-sweep/"
+	@echo "make collision-tune   the tuned APF / CBF / RMP comparison (training + held-out seeds) and the scaling figure into out/collision-tune/"
 	@echo "make sweep       the paper's push-recovery experiment at its size (10,000 trials) into out/sweep-paper/"
 	@echo "make hil         pat-firmware against the simulator (two processes, lockstep; HIL_ARGS= for pat-sim hil)"
 	@echo "make bench-firmware  pat-firmware's real-time loop for 60 s beside cyclictest (MPC thread vs inline)"
@@ -137,6 +138,16 @@ bench-firmware: configure
 collision-sweep: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target mc-sim
 	@$(BUILD)/sim_host/mc-sim collision-sweep --out out/collision-sweep
+
+# The tuned comparison (README, "Mini Cheetah high-speed self-collision"): the search on the training seeds, every
+# method's choice on the held-out seeds, the ablations, then the scaling replay (wall clock, and instructions per
+# tick under callgrind). TUNE_ARGS= passes options to mc-sim collision-tune (e.g. --samples 32 for a quick run).
+TUNE_OUT ?= out/collision-tune
+collision-tune: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target mc-sim collision_scaling_profile
+	@$(BUILD)/sim_host/mc-sim collision-tune --threads $(JOBS) --out $(TUNE_OUT) $(TUNE_ARGS)
+	@scripts/collision-scaling-instructions.sh $(BUILD)/test/collision/collision_scaling_profile $(TUNE_OUT)
+	@$(BUILD)/sim_host/mc-sim collision-scaling --instructions $(TUNE_OUT)/scaling_instructions.csv --out $(TUNE_OUT)
 
 clean:
 	rm -rf build build-bench build-debug build-package build-tsan build-fuzz

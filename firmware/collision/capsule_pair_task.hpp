@@ -23,11 +23,10 @@ geometry::Capsule worldCapsule(const typename Robot::Data& d, int index) {
   return {d.body_position[b] + d.body_rotation[b] * p0, d.body_position[b] + d.body_rotation[b] * p1, c.radius};
 }
 
-// Geometry (`cd`, with witness points and normal) and the distance task (`task`) of capsules a and b.
+// The distance task (`task`) of capsules a and b whose geometry `cd` (witness points, normal) is known.
 template <class Robot>
-void evaluateCapsulePairTask(const typename Robot::Data& d, int capsule_a, int capsule_b, bool include_normal_rate,
-                             geometry::CapsuleDistance& cd, rmp::DistanceTaskState<Robot::kNv>& task) {
-  cd = geometry::capsuleDistance(worldCapsule<Robot>(d, capsule_a), worldCapsule<Robot>(d, capsule_b));
+void evaluateCapsulePairTaskAt(const typename Robot::Data& d, int capsule_a, int capsule_b, bool include_normal_rate,
+                               const geometry::CapsuleDistance& cd, rmp::DistanceTaskState<Robot::kNv>& task) {
   const int body_a = Robot::kDescription.capsules[static_cast<std::size_t>(capsule_a)].body;
   const int body_b = Robot::kDescription.capsules[static_cast<std::size_t>(capsule_b)].body;
   typename Robot::PointJacobian Ja;
@@ -39,6 +38,14 @@ void evaluateCapsulePairTask(const typename Robot::Data& d, int capsule_a, int c
   Robot::pointJdotQdot(d, body_a, cd.axis_a, aa);
   Robot::pointJdotQdot(d, body_b, cd.axis_b, ab);
   rmp::evaluateDistanceTaskMap<Robot::kNv>(cd, Ja, Jb, aa, ab, d.v, include_normal_rate, task);
+}
+
+// Geometry (`cd`, with witness points and normal) and the distance task (`task`) of capsules a and b.
+template <class Robot>
+void evaluateCapsulePairTask(const typename Robot::Data& d, int capsule_a, int capsule_b, bool include_normal_rate,
+                             geometry::CapsuleDistance& cd, rmp::DistanceTaskState<Robot::kNv>& task) {
+  cd = geometry::capsuleDistance(worldCapsule<Robot>(d, capsule_a), worldCapsule<Robot>(d, capsule_b));
+  evaluateCapsulePairTaskAt<Robot>(d, capsule_a, capsule_b, include_normal_rate, cd, task);
 }
 
 }  // namespace rmpwbc::collision

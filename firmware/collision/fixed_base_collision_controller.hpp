@@ -3,8 +3,9 @@
 //   none  the WBC alone: body tasks (orientation, position) first, then an attractor RMP per foot, resolved in
 //         the body tasks' null space (wbc/whole_body_controller.hpp) -> qdd_nom
 //   APF   qdd_nom plus a position-only repulsive force at each pair's witness points (apf_repulsion.hpp)
-//   CBF   the WBC's foot tracking as a QP in the joint accelerations, with one exponential CBF row per pair and
-//         the joints' torque limits as constraints (exponential_cbf.hpp, firmware/qp)
+//   CBF   the WBC's foot tracking as a QP in the joint accelerations, with one exponential CBF row per pair
+//         (optionally only for pairs closer than an activation distance; optionally relaxed by a penalised slack
+//         per row) and the joints' torque limits as constraints (exponential_cbf.hpp, firmware/qp)
 //   RMP   the WBC with a collision RMP per pair in its RMP tree (the project's method)
 //
 // Every method ends in the same inverse dynamics. With the base welded, its acceleration is zero and the weld
@@ -17,6 +18,19 @@
 // methods differ only in how they avoid collisions. A QP that the solver reports infeasible (or fails) is
 // counted in the status and the tick falls back to qdd_nom: the collision constraints are then not enforced, and
 // the count says how often.
+//
+// Slack-relaxed CBF (as practice uses it, so that conflicting rows never drop the whole filter): each barrier row
+// gets a slack s_i >= 0 (m/s^2, the row's units), J_i qdd + s_i >= b_i, penalised by rho_lin s_i + rho_quad s_i^2/2.
+// The linear term makes the penalty exact: if the hard QP is feasible and its multipliers are below rho_lin (N),
+// the relaxed QP has the same solution with s = 0 (KKT: the slack's own multiplier rho_lin - lambda_i >= 0); the
+// quadratic term keeps the Hessian positive definite for the dual active-set solver. The torque rows stay hard:
+// with the slacks the problem is feasible whenever the torque box is, which it always is.
+//
+// Torque limits (TorqueLimitMode): kCbfOnly (the CBF's QP has them as rows, the others only clamp afterwards: the
+// original, unequal comparison), kAllMethods (the CBF has the rows; none, APF and RMP project their acceleration
+// onto the torque box in the same metric: min 0.5 (qdd - qdd_m)^T M_jj (qdd - qdd_m) s.t. |A_jj qdd + n| <= tau_max,
+// with M_jj the method's own RMP root metric, so for the RMP the collision leaves' priority is kept), kNone (no
+// method knows them; every torque is clamped afterwards).
 //
 // Fixed-size throughout; update() allocates nothing and throws nothing (tested).
 #pragma once
@@ -61,12 +75,43 @@ constexpr bool parseCollisionMethod(std::string_view s, CollisionMethod& m) {
   return false;
 }
 
+// Which methods know the joints' torque limits (see the header comment).
+enum class TorqueLimitMode : std::uint8_t { kCbfOnly, kAllMethods, kNone };
+
+constexpr const char* toString(TorqueLimitMode m) {
+  switch (m) {
+    case TorqueLimitMode::kCbfOnly: return "cbf-only";
+    case TorqueLimitMode::kAllMethods: return "all";
+    case TorqueLimitMode::kNone: return "none";
+  }
+  return "unknown";
+}
+
+constexpr bool parseTorqueLimitMode(std::string_view s, TorqueLimitMode& m) {
+  for (TorqueLimitMode c : {TorqueLimitMode::kCbfOnly, TorqueLimitMode::kAllMethods, TorqueLimitMode::kNone}) {
+    if (s == toString(c)) {
+      m = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+struct CbfSlackParams {
+  bool enabled = false;
+  double linear = 1e5;    // N: rho_lin, above every multiplier of a feasible hard QP (then s = 0: exact penalty)
+  double quadratic = 1.0; // kg: rho_quad, strict convexity in the slacks
+};
+
 struct FixedBaseCollisionConfig {
   CollisionMethod method = CollisionMethod::kNone;
   wbc::WbcConfig wbc{};    // hierarchy, foot attractor gains (swing_foot), collision RMP parameters (collision)
   ApfParams apf{};
   CbfParams cbf{};
-  bool cbf_torque_limits = true;         // the joints' effort limits as QP rows (else only clamped afterwards)
+  CbfSlackParams cbf_slack{};
+  // m: barrier rows only for pairs closer than this (infinity: a row for every pair, at every distance).
+  double cbf_activation_distance = std::numeric_limits<double>::infinity();
+  TorqueLimitMode torque_limits = TorqueLimitMode::kCbfOnly;
   double cbf_regularisation = 1e-9;      // relative to max diag(M_jj), added to the QP Hessian's diagonal
   qp::QpSettings qp{};
 };
@@ -78,12 +123,16 @@ class FixedBaseCollisionController {
   static constexpr int kNumJoints = Robot::kNumJoints;
   static constexpr int kNumFeet = Robot::kNumFeet;
   static constexpr int kMaxRows = kMaxPairs + 2 * kNumJoints;
+  // The slack-relaxed CBF: joint accelerations and one slack per barrier row; barrier, slack >= 0, torque rows.
+  static constexpr int kMaxSlackVars = kNumJoints + kMaxPairs;
+  static constexpr int kMaxSlackRows = 2 * kMaxPairs + 2 * kNumJoints;
   using Data = typename Robot::Data;
   using Wbc = wbc::WholeBodyController<Robot, kMaxPairs>;
   using CapsulePair = typename Wbc::CapsulePair;
   using JointVector = Eigen::Matrix<double, kNumJoints, 1>;
   using JointMatrix = Eigen::Matrix<double, kNumJoints, kNumJoints>;
   using Solver = qp::DenseQpSolver<kNumJoints, 0, kMaxRows>;
+  using SlackSolver = qp::DenseQpSolver<kMaxSlackVars, 0, kMaxSlackRows>;
 
   struct Command {
     wbc::OrientationReference body_orientation{};
@@ -101,6 +150,9 @@ class FixedBaseCollisionController {
     qp::QpStatus qp = qp::QpStatus::kInvalidInput;  // CBF only
     int qp_iterations = 0;
     int active_pairs = 0;       // pairs acting this tick: APF in range, CBF row active, RMP metric non-zero
+    int cbf_rows = 0;           // barrier rows in the QP (pairs within the activation distance)
+    double cbf_max_slack = 0.0; // m/s^2, slack CBF: the largest slack (> 0: a row was relaxed)
+    bool torque_projected = false;  // kAllMethods, not CBF: the acceleration was projected onto the torque box
     int saturated_joints = 0;   // joints whose torque was clamped to the effort limit
     double min_distance = std::numeric_limits<double>::infinity();  // m, over the commanded pairs
     double cbf_min_residual = std::numeric_limits<double>::infinity();  // min over rows of the barrier condition
@@ -123,7 +175,9 @@ class FixedBaseCollisionController {
   bool setConfig(const FixedBaseCollisionConfig& config) {
     const auto ok = [](double x) { return std::isfinite(x) && x >= 0.0; };
     if (!ok(config.apf.kp) || !(config.apf.range > 0.0) || !std::isfinite(config.apf.range) || !ok(config.cbf.a1) ||
-        !ok(config.cbf.a2) || !ok(config.cbf_regularisation))
+        !ok(config.cbf.a2) || !ok(config.cbf_regularisation) || !(config.cbf_activation_distance > 0.0) ||
+        std::isnan(config.cbf_activation_distance) || !ok(config.cbf_slack.linear) ||
+        !(config.cbf_slack.quadratic > 0.0) || !std::isfinite(config.cbf_slack.quadratic))
       return false;
     wbc::WbcConfig w = config.wbc;
     w.kinematic_swing_foot_task = false;  // joint position targets are not used: torque control
@@ -131,14 +185,17 @@ class FixedBaseCollisionController {
     config_ = config;
     config_.wbc = w;
     solver_.setSettings(config_.qp);
+    slack_solver_.setSettings(config_.qp);
     return true;
   }
   [[nodiscard]] const FixedBaseCollisionConfig& config() const { return config_; }
 
   void reset() {
     solver_.resetWarmStart();
+    slack_solver_.resetWarmStart();
     infeasible_ticks_ = 0;
     failed_ticks_ = 0;
+    relaxed_ticks_ = 0;
   }
 
   // d: Wbc::computeModel for the current state (kinematics, M, b, g, feet).
@@ -147,11 +204,20 @@ class FixedBaseCollisionController {
   // Ticks since reset() whose CBF-QP was infeasible / failed otherwise (fell back to qdd_nom).
   [[nodiscard]] std::int64_t infeasibleTicks() const { return infeasible_ticks_; }
   [[nodiscard]] std::int64_t failedTicks() const { return failed_ticks_; }
+  // Ticks since reset() whose slack CBF relaxed at least one row (the hard QP would have been infeasible, or its
+  // multipliers exceeded the linear penalty).
+  [[nodiscard]] std::int64_t relaxedTicks() const { return relaxed_ticks_; }
   // Introspection for tests and benchmarks.
   [[nodiscard]] const JointVector& nominalAcceleration() const { return qdd_nom_; }
   [[nodiscard]] const Wbc& wholeBodyController() const { return wbc_; }
   [[nodiscard]] const typename Solver::Problem& cbfProblem() const { return problem_; }
   [[nodiscard]] const Solver& cbfSolver() const { return solver_; }
+  [[nodiscard]] const typename SlackSolver::Problem& slackCbfProblem() const { return slack_problem_; }
+  [[nodiscard]] const SlackSolver& slackCbfSolver() const { return slack_solver_; }
+  [[nodiscard]] const typename SlackSolver::VarVector& slackCbfSolution() const { return slack_x_; }
+  // The pair of barrier row k of the last CBF tick (rows are built only for pairs within the activation distance).
+  [[nodiscard]] int cbfRowPair(int row) const { return cbf_row_pair_[static_cast<std::size_t>(row)]; }
+  [[nodiscard]] int cbfRowCount() const { return cbf_row_count_; }
   [[nodiscard]] const rmp::DistanceTaskState<kNv>& pairTask(int i) const { return tasks_[static_cast<std::size_t>(i)]; }
   [[nodiscard]] const geometry::CapsuleDistance& pairGeometry(int i) const {
     return geometry_[static_cast<std::size_t>(i)];
@@ -176,18 +242,31 @@ class FixedBaseCollisionController {
     out.tau.setZero();
   }
 
-  void evaluatePairs(const Data& d, const Command& cmd, Status& st) {
+  // Every pair's distance; the Jacobians and curvature only for pairs closer than `range` (the method's
+  // activation distance: beyond it they are not used, and skipping them is what lets a method's cost follow the
+  // number of close pairs, as the RMP's does in the WBC). A skipped pair's task has its distance and nothing else.
+  void evaluatePairs(const Data& d, const Command& cmd, Status& st, double range) {
     for (int i = 0; i < cmd.num_pairs; ++i) {
       const auto ui = static_cast<std::size_t>(i);
-      evaluateCapsulePairTask<Robot>(d, cmd.pairs[ui].capsule_a, cmd.pairs[ui].capsule_b,
-                                     config_.wbc.collision.include_normal_rate, geometry_[ui], tasks_[ui]);
-      st.min_distance = std::min(st.min_distance, tasks_[ui].x);
+      const int a = cmd.pairs[ui].capsule_a;
+      const int b = cmd.pairs[ui].capsule_b;
+      geometry_[ui] = geometry::capsuleDistance(worldCapsule<Robot>(d, a), worldCapsule<Robot>(d, b));
+      rmp::DistanceTaskState<kNv>& t = tasks_[ui];
+      if (geometry_[ui].distance < range) {
+        evaluateCapsulePairTaskAt<Robot>(d, a, b, config_.wbc.collision.include_normal_rate, geometry_[ui], t);
+      } else {
+        t.x = geometry_[ui].distance;
+        t.xd = 0.0;
+        t.J.setZero();
+        t.jdot_qdot = 0.0;
+      }
+      st.min_distance = std::min(st.min_distance, t.x);
     }
   }
 
   template <class Block>
   void apf(const Data& d, const Command& cmd, const Block& Ajj, Status& st) {
-    evaluatePairs(d, cmd, st);
+    evaluatePairs(d, cmd, st, config_.apf.range);
     bool factored = false;
     for (int i = 0; i < cmd.num_pairs; ++i) {
       const auto ui = static_cast<std::size_t>(i);
@@ -205,52 +284,146 @@ class FixedBaseCollisionController {
     }
   }
 
+  // The QP's Hessian over the joint accelerations: the RMP root metric's joint block (the WBC's own cost).
+  void jointMetric(JointMatrix& H) const {
+    H = wbc_.rootRmp().M.template bottomRightCorner<kNumJoints, kNumJoints>();
+    const double reg = config_.cbf_regularisation * H.diagonal().cwiseAbs().maxCoeff();
+    H.diagonal().array() += reg;
+  }
+
+  // -tau_max <= A_jj qdd + n <= tau_max as rows A x >= b, written from `row` on in the first kNumJoints columns.
+  template <class Block, class RowMatrix, class RowVector>
+  int torqueRows(const Block& Ajj, int row, RowMatrix& A_in, RowVector& b_in) const {
+    for (int j = 0; j < kNumJoints; ++j, row += 2) {
+      A_in.row(row).template head<kNumJoints>() = Ajj.row(j);
+      b_in(row) = -effort_limit_[j] - nonlinear_[j];
+      A_in.row(row + 1).template head<kNumJoints>() = -Ajj.row(j);
+      b_in(row + 1) = nonlinear_[j] - effort_limit_[j];
+    }
+    return row;
+  }
+
+  // The barrier rows' pairs: those within the activation distance.
+  void selectCbfRows(const Command& cmd) {
+    cbf_row_count_ = 0;
+    for (int i = 0; i < cmd.num_pairs; ++i)
+      if (tasks_[static_cast<std::size_t>(i)].x < config_.cbf_activation_distance)
+        cbf_row_pair_[static_cast<std::size_t>(cbf_row_count_++)] = i;
+  }
+
+  void countQpFailure(qp::QpStatus status, Status& st, Output& out) {
+    if (status == qp::QpStatus::kInfeasible) {
+      ++infeasible_ticks_;
+      st.result = Result::kCbfInfeasible;
+    } else {
+      ++failed_ticks_;
+      st.result = Result::kCbfFailed;
+    }
+    out.qdd = qdd_nom_;
+  }
+
   template <class Block>
   void cbf(const Data& d, const Command& cmd, const Block& Ajj, Status& st, Output& out) {
-    evaluatePairs(d, cmd, st);
-    const auto& M = wbc_.rootRmp().M;
+    evaluatePairs(d, cmd, st, config_.cbf_activation_distance);
+    selectCbfRows(cmd);
+    st.cbf_rows = cbf_row_count_;
+    if (config_.cbf_slack.enabled) {
+      slackCbf(Ajj, st, out);
+      return;
+    }
     problem_.num_vars = kNumJoints;
     problem_.num_eq = 0;
-    problem_.H = M.template bottomRightCorner<kNumJoints, kNumJoints>();
-    const double reg = config_.cbf_regularisation * problem_.H.diagonal().cwiseAbs().maxCoeff();
-    problem_.H.diagonal().array() += reg;
+    jointMetric(H_);
+    problem_.H = H_;
     problem_.g.noalias() = -(problem_.H * qdd_nom_);
     int row = 0;
-    for (int i = 0; i < cmd.num_pairs; ++i, ++row) {
-      const auto& t = tasks_[static_cast<std::size_t>(i)];
+    for (; row < cbf_row_count_; ++row) {
+      const auto& t = tasks_[static_cast<std::size_t>(cbf_row_pair_[static_cast<std::size_t>(row)])];
       problem_.A_in.row(row) = t.J.template tail<kNumJoints>();
       problem_.b_in(row) = cbfLowerBound(t.x, t.xd, t.jdot_qdot, config_.cbf);
     }
-    if (config_.cbf_torque_limits) {
-      // -tau_max <= A_jj qdd + n <= tau_max
-      for (int j = 0; j < kNumJoints; ++j, row += 2) {
-        problem_.A_in.row(row) = Ajj.row(j);
-        problem_.b_in(row) = -effort_limit_[j] - nonlinear_[j];
-        problem_.A_in.row(row + 1) = -Ajj.row(j);
-        problem_.b_in(row + 1) = nonlinear_[j] - effort_limit_[j];
-      }
-    }
+    if (config_.torque_limits != TorqueLimitMode::kNone) row = torqueRows(Ajj, row, problem_.A_in, problem_.b_in);
     problem_.num_ineq = row;
     st.qp = solver_.solve(problem_, x_);
     st.qp_iterations = solver_.info().iterations;
     if (st.qp != qp::QpStatus::kOptimal) {
-      if (st.qp == qp::QpStatus::kInfeasible) {
-        ++infeasible_ticks_;
-        st.result = Result::kCbfInfeasible;
-      } else {
-        ++failed_ticks_;
-        st.result = Result::kCbfFailed;
-      }
-      out.qdd = qdd_nom_;
+      countQpFailure(st.qp, st, out);
       return;
     }
     out.qdd = x_;
-    for (int i = 0; i < cmd.num_pairs; ++i) {
-      if (solver_.isInequalityActive(i)) ++st.active_pairs;
-      const auto& t = tasks_[static_cast<std::size_t>(i)];
+    for (int k = 0; k < cbf_row_count_; ++k) {
+      if (solver_.isInequalityActive(k)) ++st.active_pairs;
+      const auto& t = tasks_[static_cast<std::size_t>(cbf_row_pair_[static_cast<std::size_t>(k)])];
       const double hdd = t.J.template tail<kNumJoints>().dot(x_) + t.jdot_qdot;
       st.cbf_min_residual = std::min(st.cbf_min_residual, cbfResidual(t.x, t.xd, hdd, config_.cbf));
     }
+  }
+
+  // Variables (qdd, s_0..s_{m-1}); rows: barrier k  [J_k, e_k] >= b_k, slack k  [0, e_k] >= 0, then the torques.
+  template <class Block>
+  void slackCbf(const Block& Ajj, Status& st, Output& out) {
+    const int m = cbf_row_count_;
+    const int n = kNumJoints + m;
+    auto& p = slack_problem_;
+    p.num_vars = n;
+    p.num_eq = 0;
+    jointMetric(H_);
+    p.H.topLeftCorner(n, n).setZero();
+    p.H.template topLeftCorner<kNumJoints, kNumJoints>() = H_;
+    p.H.diagonal().segment(kNumJoints, m).setConstant(config_.cbf_slack.quadratic);
+    p.g.template head<kNumJoints>().noalias() = -(H_ * qdd_nom_);
+    p.g.segment(kNumJoints, m).setConstant(config_.cbf_slack.linear);
+    const int rows = 2 * m + (config_.torque_limits != TorqueLimitMode::kNone ? 2 * kNumJoints : 0);
+    p.A_in.topLeftCorner(rows, n).setZero();
+    for (int k = 0; k < m; ++k) {
+      const auto& t = tasks_[static_cast<std::size_t>(cbf_row_pair_[static_cast<std::size_t>(k)])];
+      p.A_in.row(k).template head<kNumJoints>() = t.J.template tail<kNumJoints>();
+      p.A_in(k, kNumJoints + k) = 1.0;
+      p.b_in(k) = cbfLowerBound(t.x, t.xd, t.jdot_qdot, config_.cbf);
+      p.A_in(m + k, kNumJoints + k) = 1.0;
+      p.b_in(m + k) = 0.0;
+    }
+    int row = 2 * m;
+    if (config_.torque_limits != TorqueLimitMode::kNone) row = torqueRows(Ajj, row, p.A_in, p.b_in);
+    p.num_ineq = row;
+    st.qp = slack_solver_.solve(p, slack_x_);
+    st.qp_iterations = slack_solver_.info().iterations;
+    if (st.qp != qp::QpStatus::kOptimal) {
+      countQpFailure(st.qp, st, out);
+      return;
+    }
+    out.qdd = slack_x_.template head<kNumJoints>();
+    for (int k = 0; k < m; ++k) {
+      if (slack_solver_.isInequalityActive(k)) ++st.active_pairs;
+      st.cbf_max_slack = std::max(st.cbf_max_slack, slack_x_[kNumJoints + k]);
+      const auto& t = tasks_[static_cast<std::size_t>(cbf_row_pair_[static_cast<std::size_t>(k)])];
+      const double hdd = t.J.template tail<kNumJoints>().dot(out.qdd) + t.jdot_qdot;
+      st.cbf_min_residual = std::min(st.cbf_min_residual, cbfResidual(t.x, t.xd, hdd, config_.cbf));
+    }
+    // A slack this small is the solver's tolerance, not a relaxation.
+    if (st.cbf_max_slack > 1e-9 * (1.0 + p.b_in.head(m).cwiseAbs().maxCoeff())) ++relaxed_ticks_;
+  }
+
+  // kAllMethods for none, APF and RMP: the closest acceleration (in the method's metric) whose torques are within
+  // the limits; skipped when the torques already are (then it is the identity).
+  template <class Block>
+  void projectOntoTorqueBox(const Block& Ajj, Status& st, Output& out) {
+    JointVector tau = Ajj * out.qdd + nonlinear_;
+    bool inside = true;
+    for (int j = 0; j < kNumJoints; ++j) inside = inside && std::abs(tau[j]) <= effort_limit_[j];
+    if (inside) return;
+    problem_.num_vars = kNumJoints;
+    problem_.num_eq = 0;
+    jointMetric(H_);
+    problem_.H = H_;
+    problem_.g.noalias() = -(problem_.H * out.qdd);
+    problem_.num_ineq = torqueRows(Ajj, 0, problem_.A_in, problem_.b_in);
+    const qp::QpStatus status = solver_.solve(problem_, x_);
+    st.qp = status;
+    st.qp_iterations = solver_.info().iterations;
+    if (status != qp::QpStatus::kOptimal) return;  // the torques are clamped afterwards, as without limits
+    out.qdd = x_;
+    st.torque_projected = true;
   }
 
   FixedBaseCollisionConfig config_{};
@@ -267,8 +440,15 @@ class FixedBaseCollisionController {
   typename Solver::Problem problem_{};
   Solver solver_{};
   typename Solver::VarVector x_ = Solver::VarVector::Zero();
+  typename SlackSolver::Problem slack_problem_{};
+  SlackSolver slack_solver_{};
+  typename SlackSolver::VarVector slack_x_ = SlackSolver::VarVector::Zero();
+  JointMatrix H_ = JointMatrix::Zero();
+  std::array<int, static_cast<std::size_t>(kMaxPairs)> cbf_row_pair_{};
+  int cbf_row_count_ = 0;
   std::int64_t infeasible_ticks_ = 0;
   std::int64_t failed_ticks_ = 0;
+  std::int64_t relaxed_ticks_ = 0;
 };
 
 // Outside the class so that an explicit instantiation declaration keeps other units from compiling it again
@@ -305,13 +485,21 @@ void FixedBaseCollisionController<Robot, kMaxPairs>::update(const Data& d, const
   st.result = Result::kOk;
 
   switch (config_.method) {
-    case CollisionMethod::kNone: evaluatePairs(d, cmd, st); break;
+    case CollisionMethod::kNone: evaluatePairs(d, cmd, st, -std::numeric_limits<double>::infinity()); break;
     case CollisionMethod::kRmp:
       st.active_pairs = wbc_out_.status.active_collision_pairs;
       st.min_distance = wbc_out_.status.min_collision_distance;
       break;
     case CollisionMethod::kApf: apf(d, cmd, Ajj, st); break;
     case CollisionMethod::kCbf: cbf(d, cmd, Ajj, st, out); break;
+  }
+  if (config_.torque_limits == TorqueLimitMode::kAllMethods && config_.method != CollisionMethod::kCbf) {
+    if (!tau_extra_.isZero(0.0)) {
+      // The APF's witness forces as the acceleration they cause, so that the projection sees them.
+      out.qdd += Ajj_llt_.solve(tau_extra_);
+      tau_extra_.setZero();
+    }
+    projectOntoTorqueBox(Ajj, st, out);
   }
 
   out.tau.noalias() = Ajj * out.qdd;

@@ -33,6 +33,11 @@ struct WbcConfig {
   // Swing-foot attractor RMP: the foot-position PD policy. Kp 1/s^2, Kd 1/s (data sheet foot task: 300 / 15).
   TaskGains swing_foot{Eigen::Vector3d::Constant(300.0), Eigen::Vector3d::Constant(15.0)};
   double swing_attractor_metric_scale = 1.0;  // dimensionless multiplier on Lambda (ours)
+  // Lambda = (J A^-1 J^T)^+ from the floating-base inverse inertia (default, the paper's: the base may move) or
+  // from the joint block only, as if the base were welded (A^-1 replaced by blockdiag(0, A_jj^-1)). For a robot
+  // whose base really is held (Mini Cheetah's fixed-base experiment) the second is the feet's true effective
+  // mass; it weighs the attractors against the collision RMPs differently (an ablation, sim_host/README.md).
+  bool attractor_metric_fixed_base = false;
   rmp::CollisionRmpParams collision{};        // see rmp/collision_rmp.hpp (ours; the paper gives none)
 
   // --- WBIC ----------------------------------------------------------------------------------------------------

@@ -224,6 +224,8 @@ class WholeBodyController {
   // Workspace (all fixed size or fixed maximum size).
   Eigen::LLT<MassMatrix> A_llt_;
   MassMatrix A_inv_ = MassMatrix::Identity();
+  Eigen::LLT<Eigen::Matrix<double, kNumJoints, kNumJoints>> joint_llt_;  // attractor_metric_fixed_base only
+  MassMatrix A_fixed_inv_ = MassMatrix::Zero();
   TangentVector nonlinear_ = TangentVector::Zero();
   std::array<int, kNumFeet> contact_feet_{};
   typename WbicType::ContactJacobian Jc_;
@@ -283,6 +285,16 @@ void WholeBodyController<Robot, kMaxCollisionPairs>::update(const Data& d, const
 
   // 2. RMP tree for the swing feet and the capsule pairs.
   root_.setZero();
+  // The attractors' metric inverse inertia: floating base (default) or the welded base's joint block.
+  const MassMatrix* metric_A_inv = &A_inv_;
+  if (config_.attractor_metric_fixed_base) {
+    joint_llt_.compute(A.template bottomRightCorner<kNumJoints, kNumJoints>());
+    A_fixed_inv_.setZero();
+    auto joint_block = A_fixed_inv_.template bottomRightCorner<kNumJoints, kNumJoints>();
+    joint_block.setIdentity();
+    joint_llt_.solveInPlace(joint_block);
+    metric_A_inv = &A_fixed_inv_;
+  }
   for (int f = 0; f < kNumFeet; ++f) {
     const auto uf = static_cast<std::size_t>(f);
     if (cmd.in_contact[uf]) continue;
@@ -296,7 +308,8 @@ void WholeBodyController<Robot, kMaxCollisionPairs>::update(const Data& d, const
     const Eigen::Vector3d xd = d.foot_jacobian[uf] * d.v;
     rmp::NaturalRmp<3> leaf;
     Eigen::Vector3d a;
-    rmp::evaluateAttractorRmp<3, kNv>(d.foot_position[uf], xd, ref, params, d.foot_jacobian[uf], A_inv_, leaf, a);
+    rmp::evaluateAttractorRmp<3, kNv>(d.foot_position[uf], xd, ref, params, d.foot_jacobian[uf], *metric_A_inv, leaf,
+                                      a);
     rmp::pullbackAdd(leaf, d.foot_jacobian[uf], d.foot_jdot_qdot[uf], root_);
   }
   collisionLeaves(d, cmd, st);

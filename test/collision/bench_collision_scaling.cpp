@@ -1,43 +1,57 @@
-// The paper's scaling argument, measured: one controller tick of Mini Cheetah's fixed-base WBC against the number
-// of capsule pairs (1, 4, 16, 64; the body has 24 distinct pairs, so 64 cycles through them), for the CBF-QP (one
-// inequality per pair) and the RMP (one leaf per pair), APF for reference. Every pair is made live: the RMP's and
-// APF's switch-off distance is set to 1 m (else far pairs would skip their Jacobians) and the state is the
-// manoeuvre's instant where the left/right shanks are 4 mm apart and closing, so CBF rows bind.
+// The paper's scaling argument, measured over the whole 5 s manoeuvre (sim_host/experiments/self_collision/
+// mc_collision_scaling.hpp): one controller update per state, for N = 1 .. 64 distinct pairs of Mini Cheetah with
+// split shanks, ranked by how often they are within the activation distance (0.05 m, the same for the CBF's rows
+// and the RMP's leaves). One benchmark iteration is the whole trajectory (5000 ticks); the counters give the
+// per-tick mean and p99 (us), the CBF QP's rows, active rows and iterations (mean, max), the RMP's live leaves.
 #include <benchmark/benchmark.h>
 
-#include "test/collision/collision_fixture.hpp"
+#include "sim_host/experiments/self_collision/mc_collision_scaling.hpp"
 
 namespace {
 
-using rmpwbc::collision::CollisionMethod;
-constexpr int kCapacity = 64;
+using rmpwbc::sim::mc::ScalingTrajectory;
 
-void tick(benchmark::State& state, CollisionMethod method) {
-  const int pairs = static_cast<int>(state.range(0));
-  auto s = rmpwbc::test::mcState<kCapacity>(0.012, pairs);
-  auto config = rmpwbc::sim::mc::controllerConfig(method, 50.0);
-  config.wbc.collision.r = 1.0;
-  config.apf.range = 1.0;
-  rmpwbc::test::McState<kCapacity>::Ctrl controller(config);
-  rmpwbc::test::McState<kCapacity>::Ctrl::Output out;
-  for (auto _ : state) {
-    controller.update(s.d, s.cmd, out);
-    benchmark::DoNotOptimize(out.tau.data());
-  }
-  if (out.status.result != rmpwbc::test::McState<kCapacity>::Ctrl::Result::kOk) state.SkipWithError("controller failed");
-  state.counters["pairs"] = pairs;
-  state.counters["active"] = out.status.active_pairs;
+const ScalingTrajectory& trajectory() {
+  static const ScalingTrajectory t = rmpwbc::sim::mc::scalingTrajectory(5.0);
+  return t;
 }
 
-void BM_TickCbf(benchmark::State& state) { tick(state, CollisionMethod::kCbf); }
-void BM_TickRmp(benchmark::State& state) { tick(state, CollisionMethod::kRmp); }
-void BM_TickApf(benchmark::State& state) { tick(state, CollisionMethod::kApf); }
-void BM_TickNone(benchmark::State& state) { tick(state, CollisionMethod::kNone); }
+void replay(benchmark::State& state, const char* method) {
+  const int pairs = static_cast<int>(state.range(0));
+  const ScalingTrajectory& t = trajectory();
+  rmpwbc::sim::mc::ScalingPoint p;
+  for (auto _ : state) {
+    p = rmpwbc::sim::mc::measureScaling(method, pairs, t);
+    benchmark::DoNotOptimize(p.mean_us);
+  }
+  state.counters["pairs"] = pairs;
+  state.counters["tick_mean_us"] = p.mean_us;
+  state.counters["tick_p99_us"] = p.p99_us;
+  state.counters["within_dact"] = p.within_mean;
+  state.counters["rows_mean"] = p.rows_mean;
+  state.counters["rows_max"] = p.rows_max;
+  state.counters["active_mean"] = p.active_mean;
+  state.counters["active_max"] = p.active_max;
+  state.counters["qp_iter_mean"] = p.iterations_mean;
+  state.counters["qp_iter_max"] = p.iterations_max;
+  state.counters["leaves_mean"] = p.leaves_mean;
+  state.counters["failed_ticks"] = p.failed_ticks;
+}
 
-BENCHMARK(BM_TickCbf)->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TickRmp)->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TickApf)->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TickNone)->Arg(1)->Unit(benchmark::kMicrosecond);
+void BM_TrajectoryCbf(benchmark::State& state) { replay(state, "cbf"); }
+void BM_TrajectoryCbfSlack(benchmark::State& state) { replay(state, "cbf-slack"); }
+void BM_TrajectoryRmp(benchmark::State& state) { replay(state, "rmp"); }
+void BM_TrajectoryNone(benchmark::State& state) { replay(state, "none"); }
+
+void pairCounts(benchmark::internal::Benchmark* b) {
+  for (int n : rmpwbc::sim::mc::scalingPairCounts()) b->Arg(n);
+  b->Iterations(1)->Unit(benchmark::kMillisecond);
+}
+
+BENCHMARK(BM_TrajectoryCbf)->Apply(pairCounts);
+BENCHMARK(BM_TrajectoryCbfSlack)->Apply(pairCounts);
+BENCHMARK(BM_TrajectoryRmp)->Apply(pairCounts);
+BENCHMARK(BM_TrajectoryNone)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,7 +1,9 @@
 // The mathematics of the collision-avoidance alternatives on Mini Cheetah welded upside down (firmware/collision):
 // APF force direction and range, the collision RMP's metric for separating pairs, the CBF-QP's barrier condition
 // and KKT conditions at its solution (with the distance's derivatives checked by finite differences), "CBF with
-// nothing active = none", infeasibility reporting, zero allocation for all four methods, bad input.
+// nothing active = none", infeasibility reporting, the slack-relaxed CBF (equal to the hard one where that is
+// feasible, KKT where it is not), the activation distance, torque limits for all methods, the fixed-base attractor
+// metric, zero allocation for all methods and variants, bad input.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -247,11 +249,18 @@ TEST(CbfQp, InfeasibleIsCountedAndFallsBackToTheNominalAcceleration) {
   EXPECT_EQ(cbf.infeasibleTicks(), 0);
 }
 
-TEST(FixedBaseCollisionController, NoAllocationOnTheTickForAllFourMethods) {
+TEST(FixedBaseCollisionController, NoAllocationOnTheTickForAllMethodsAndVariants) {
   if (!allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable (sanitizer build)";
-  for (CollisionMethod m : {CollisionMethod::kNone, CollisionMethod::kApf, CollisionMethod::kCbf, CollisionMethod::kRmp}) {
+  for (int variant = 0; variant < 6; ++variant) {
+    // none, APF, CBF, RMP; then the slack CBF and the RMP with torque limits for all (the projection QP).
+    const CollisionMethod m = variant < 4 ? static_cast<CollisionMethod>(variant)
+                                          : (variant == 4 ? CollisionMethod::kCbf : CollisionMethod::kRmp);
     State s = mcState<kPairs>(kClosing);
-    Ctrl c(sim::mc::controllerConfig(m, 50.0));
+    auto cfg = sim::mc::controllerConfig(m, variant == 5 ? 2000.0 : 50.0);
+    cfg.cbf_slack.enabled = variant == 4;
+    cfg.cbf_activation_distance = variant == 4 ? 0.05 : cfg.cbf_activation_distance;
+    if (variant == 5) cfg.torque_limits = collision::TorqueLimitMode::kAllMethods;
+    Ctrl c(cfg);
     Ctrl::Output out;
     std::size_t allocations = 0;
     {
@@ -263,8 +272,8 @@ TEST(FixedBaseCollisionController, NoAllocationOnTheTickForAllFourMethods) {
       Eigen::internal::set_is_malloc_allowed(true);
       allocations = scope.allocations();
     }
-    EXPECT_EQ(allocations, 0u) << toString(m);
-    EXPECT_EQ(out.status.result, Ctrl::Result::kOk) << toString(m);
+    EXPECT_EQ(allocations, 0u) << toString(m) << " variant " << variant;
+    EXPECT_EQ(out.status.result, Ctrl::Result::kOk) << toString(m) << " variant " << variant;
   }
 }
 
@@ -295,6 +304,166 @@ TEST(FixedBaseCollisionController, BadInputIsRefused) {
   EXPECT_FALSE(collision::parseCollisionMethod("cbff", m));
   EXPECT_TRUE(collision::parseCollisionMethod("rmp", m));
   EXPECT_EQ(m, CollisionMethod::kRmp);
+}
+
+
+// The slack-relaxed CBF (an exact penalty): where the hard QP is feasible and its multipliers are below the linear
+// penalty, the relaxed QP has the same solution with every slack zero.
+TEST(SlackCbf, EqualsTheHardCbfWhereTheHardOneIsFeasible) {
+  State s = mcState<kPairs>(kClosing);
+  auto hard_cfg = sim::mc::controllerConfig(CollisionMethod::kCbf, 50.0);
+  auto slack_cfg = hard_cfg;
+  slack_cfg.cbf_slack.enabled = true;
+  Ctrl hard(hard_cfg);
+  Ctrl slack(slack_cfg);
+  const Ctrl::Output oh = run(hard, s);
+  const Ctrl::Output os = run(slack, s);
+  ASSERT_EQ(oh.status.qp, qp::QpStatus::kOptimal);
+  ASSERT_GT(oh.status.active_pairs, 0) << "the barrier must bind for the comparison to mean anything";
+  ASSERT_EQ(os.status.qp, qp::QpStatus::kOptimal);
+  const auto& lambda = hard.cbfSolver().inequalityMultipliers();
+  EXPECT_LT(lambda.head(hard.cbfProblem().num_ineq).maxCoeff(), slack_cfg.cbf_slack.linear)
+      << "precondition of exactness: the hard multipliers are below the linear penalty";
+  EXPECT_LT((os.qdd - oh.qdd).norm(), 1e-7 * (1.0 + oh.qdd.norm()));
+  EXPECT_LT((os.tau - oh.tau).norm(), 1e-7 * (1.0 + oh.tau.norm()));
+  EXPECT_EQ(os.status.active_pairs, oh.status.active_pairs);
+  EXPECT_LT(os.status.cbf_max_slack, 1e-9);
+  EXPECT_EQ(slack.relaxedTicks(), 0);
+}
+
+// Where the hard QP is infeasible (penetration, a huge alpha: the barrier asks for more than the torques give), the
+// relaxed QP is solved, the torque rows hold, some slack is positive, and its KKT conditions hold.
+TEST(SlackCbf, KktConditionsWhereTheHardOneIsInfeasible) {
+  State s = mcState<kPairs>(0.02);
+  auto cfg = sim::mc::controllerConfig(CollisionMethod::kCbf, 1e4);
+  Ctrl hard(cfg);
+  ASSERT_EQ(run(hard, s).status.qp, qp::QpStatus::kInfeasible);
+  cfg.cbf_slack.enabled = true;
+  Ctrl slack(cfg);
+  const Ctrl::Output out = run(slack, s);
+  ASSERT_EQ(out.status.result, Ctrl::Result::kOk);
+  ASSERT_EQ(out.status.qp, qp::QpStatus::kOptimal);
+  EXPECT_GT(out.status.cbf_max_slack, 0.0);
+  EXPECT_EQ(slack.relaxedTicks(), 1);
+  EXPECT_EQ(slack.infeasibleTicks(), 0);
+  EXPECT_EQ(out.status.saturated_joints, 0) << "the torque rows stay hard";
+  const auto& p = slack.slackCbfProblem();
+  const auto& solver = slack.slackCbfSolver();
+  const int n = p.num_vars, m = p.num_ineq, rows = slack.cbfRowCount();
+  ASSERT_EQ(n, kJ + rows);
+  ASSERT_EQ(m, 2 * rows + 2 * kJ);
+  const Eigen::VectorXd z = slack.slackCbfSolution().head(n);
+  EXPECT_LT((z.head<kJ>() - out.qdd).norm(), 1e-15 * (1.0 + out.qdd.norm()));
+  const Eigen::MatrixXd H = p.H.topLeftCorner(n, n);
+  const Eigen::VectorXd g = p.g.head(n);
+  const Eigen::MatrixXd A = p.A_in.topLeftCorner(m, n);
+  const Eigen::VectorXd b = p.b_in.head(m);
+  const Eigen::VectorXd lambda = solver.inequalityMultipliers().head(m);
+  const Eigen::VectorXd residual = A * z - b;
+  const Eigen::VectorXd stationarity = H * z + g - A.transpose() * lambda;
+  EXPECT_LT(stationarity.norm(), 1e-6 * (1.0 + g.norm() + lambda.norm())) << stationarity.transpose();
+  for (int i = 0; i < m; ++i) {
+    EXPECT_GE(lambda[i], 0.0) << "row " << i;
+    EXPECT_GE(residual[i], -1e-7 * (1.0 + std::abs(b[i]))) << "row " << i;
+    EXPECT_LT(std::abs(lambda[i] * residual[i]), 1e-5 * (1.0 + std::abs(b[i])) * (1.0 + lambda[i])) << "row " << i;
+  }
+  // Stationarity in a relaxed row's slack: rho_lin + rho_quad s = lambda_barrier + lambda_(s >= 0), with the
+  // latter zero where s > 0: the relaxed rows' multipliers have reached the linear penalty.
+  for (int k = 0; k < rows; ++k)
+    if (z[kJ + k] > 1e-6) EXPECT_GE(lambda[k], cfg.cbf_slack.linear * (1.0 - 1e-9)) << "row " << k;
+}
+
+TEST(SlackCbf, ActivationDistanceBuildsRowsOnlyForClosePairs) {
+  State s = mcState<kPairs>(kClosing);
+  auto cfg = sim::mc::controllerConfig(CollisionMethod::kCbf, 50.0);
+  cfg.cbf_activation_distance = 0.05;
+  Ctrl near(cfg);
+  const Ctrl::Output out = run(near, s);
+  ASSERT_EQ(out.status.qp, qp::QpStatus::kOptimal);
+  int close = 0;
+  for (int i = 0; i < s.cmd.num_pairs; ++i) close += near.pairTask(i).x < 0.05 ? 1 : 0;
+  EXPECT_EQ(out.status.cbf_rows, close);
+  EXPECT_LT(close, s.cmd.num_pairs);
+  for (int k = 0; k < near.cbfRowCount(); ++k) EXPECT_LT(near.pairTask(near.cbfRowPair(k)).x, 0.05);
+  // Here the far pairs' rows do not bind, so dropping them changes nothing.
+  Ctrl all(sim::mc::controllerConfig(CollisionMethod::kCbf, 50.0));
+  const Ctrl::Output o_all = run(all, s);
+  EXPECT_LT((out.qdd - o_all.qdd).norm(), 1e-8 * (1.0 + o_all.qdd.norm()));
+}
+
+// Torque limits given to all methods: none, APF and RMP project onto the torque box (nothing clamped afterwards);
+// where no torque exceeds its limit, the projection is the identity.
+TEST(TorqueLimits, GivenToAllMethodsNothingIsClampedAndUnsaturatedTicksAreUnchanged) {
+  for (CollisionMethod m : {CollisionMethod::kNone, CollisionMethod::kApf, CollisionMethod::kRmp}) {
+    State s = mcState<kPairs>(kClosing);
+    auto cfg = sim::mc::controllerConfig(m, 2000.0);  // strong repulsion: the APF's and RMP's torques saturate
+    Ctrl clamp(cfg);
+    cfg.torque_limits = collision::TorqueLimitMode::kAllMethods;
+    Ctrl aware(cfg);
+    const Ctrl::Output oc = run(clamp, s);
+    const Ctrl::Output oa = run(aware, s);
+    ASSERT_EQ(oa.status.result, Ctrl::Result::kOk) << toString(m);
+    EXPECT_EQ(oa.status.saturated_joints, 0) << toString(m);
+    for (int j = 0; j < kJ; ++j) EXPECT_LE(std::abs(oa.tau[j]), aware.effortLimit(j) * (1.0 + 1e-9)) << toString(m);
+    if (oc.status.saturated_joints == 0) {
+      EXPECT_FALSE(oa.status.torque_projected) << toString(m);
+      EXPECT_LT((oa.tau - oc.tau).norm(), 1e-9 * (1.0 + oc.tau.norm())) << toString(m);
+    } else {
+      EXPECT_TRUE(oa.status.torque_projected) << toString(m);
+    }
+  }
+  // And the CBF without any torque rows ("none"): its QP has only the barrier rows.
+  State s = mcState<kPairs>(kClosing);
+  auto cfg = sim::mc::controllerConfig(CollisionMethod::kCbf, 50.0);
+  cfg.torque_limits = collision::TorqueLimitMode::kNone;
+  Ctrl c(cfg);
+  ASSERT_EQ(run(c, s).status.qp, qp::QpStatus::kOptimal);
+  EXPECT_EQ(c.cbfProblem().num_ineq, s.cmd.num_pairs);
+}
+
+// The fixed-base attractor metric: Lambda = (J_j A_jj^-1 J_j^T)^-1 from the joint block, pulled back to the root;
+// the feet's accelerations are still realised exactly (each foot has its own three joints).
+TEST(AttractorMetric, FixedBaseMetricIsTheWeldedFeetsOperationalSpaceInertia) {
+  State s = mcState<kPairs>(kApart);
+  auto cfg = sim::mc::controllerConfig(CollisionMethod::kNone, 50.0);
+  cfg.wbc.attractor_metric_fixed_base = true;
+  Ctrl fixed(cfg);
+  Ctrl floating(sim::mc::controllerConfig(CollisionMethod::kNone, 50.0));
+  const Ctrl::Output of = run(fixed, s);
+  const Ctrl::Output ofl = run(floating, s);
+  ASSERT_EQ(of.status.result, Ctrl::Result::kOk);
+  const Eigen::Matrix<double, kJ, kJ> Ajj = s.d.mass_matrix.bottomRightCorner<kJ, kJ>();
+  Eigen::Matrix<double, kJ, kJ> expected = Eigen::Matrix<double, kJ, kJ>::Zero();
+  for (std::size_t f = 0; f < static_cast<std::size_t>(Robot::kNumFeet); ++f) {
+    const Eigen::Matrix<double, 3, kJ> J = s.d.foot_jacobian[f].rightCols<kJ>();
+    const Eigen::Matrix3d lambda = (J * Ajj.inverse() * J.transpose()).inverse();
+    expected += J.transpose() * lambda * J;
+  }
+  const Eigen::Matrix<double, kJ, kJ> got = fixed.wholeBodyController().rootRmp().M.bottomRightCorner<kJ, kJ>();
+  EXPECT_LT((got - expected).norm(), 1e-8 * expected.norm());
+  const Eigen::Matrix<double, kJ, kJ> floating_m = floating.wholeBodyController().rootRmp().M.bottomRightCorner<kJ, kJ>();
+  EXPECT_GT((floating_m - expected).norm(), 1e-3 * expected.norm()) << "the two metrics differ";
+  EXPECT_LT((of.qdd - ofl.qdd).norm(), 1e-6 * (1.0 + ofl.qdd.norm())) << "alone, the attractors are realised exactly";
+}
+
+TEST(FixedBaseCollisionController, BadSlackAndActivationSettingsAreRefused) {
+  Ctrl c(sim::mc::controllerConfig(CollisionMethod::kCbf, 50.0));
+  collision::FixedBaseCollisionConfig cfg = c.config();
+  cfg.cbf_activation_distance = 0.0;
+  EXPECT_FALSE(c.setConfig(cfg));
+  cfg.cbf_activation_distance = std::nan("");
+  EXPECT_FALSE(c.setConfig(cfg));
+  cfg = c.config();
+  cfg.cbf_slack.linear = -1.0;
+  EXPECT_FALSE(c.setConfig(cfg));
+  cfg = c.config();
+  cfg.cbf_slack.quadratic = 0.0;
+  EXPECT_FALSE(c.setConfig(cfg));
+  EXPECT_TRUE(std::isinf(c.config().cbf_activation_distance));
+  collision::TorqueLimitMode mode{};
+  EXPECT_FALSE(collision::parseTorqueLimitMode("some", mode));
+  EXPECT_TRUE(collision::parseTorqueLimitMode("all", mode));
+  EXPECT_EQ(mode, collision::TorqueLimitMode::kAllMethods);
 }
 
 }  // namespace

@@ -67,7 +67,7 @@ TEST(McScenario, WithoutAvoidanceTheShanksCollideInEveryCycle) {
 TEST(McScenario, DeterministicPerSeed) {
   TrialSettings s;
   s.method = CollisionMethod::kRmp;
-  s.alpha = 200.0;
+  setAlpha(s, 200.0);
   s.duration = 0.1;
   s.record = true;
   s.seed = 3;

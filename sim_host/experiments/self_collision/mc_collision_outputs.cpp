@@ -285,16 +285,22 @@ void writeTrialCsv(const std::string& path, const TrialResult& r) {
 }
 
 std::string trialSummary(const TrialResult& r) {
-  char b[400];
+  const std::string method = toString(r.method);
+  const std::string variant =
+      r.method == CollisionMethod::kCbf && r.params.cbf_slack.enabled ? std::string("cbf-slack") : method;
+  char b[640];
   std::snprintf(b, sizeof b,
-                "%s alpha %g (Kp %g): %lld collision instances (%lld steps in collision, deepest %.4f m), tracking "
-                "error mean %.2f mm max %.2f mm, CBF infeasible ticks %lld, failed %lld, controller errors %lld, "
-                "ticks with a clamped torque %.1f%%, controller tick %.1f us, %.2f s wall",
-                toString(r.method), r.alpha, 2.0 * r.alpha, static_cast<long long>(r.collision_instances),
-                static_cast<long long>(r.steps_in_collision), r.max_penetration, 1000.0 * r.mean_tracking_error,
+                "%s (%s; torque limits %s): %lld collision instances (%lld steps in collision = %.1f ms, deepest "
+                "%.4f m), tracking error mean %.2f mm max %.2f mm, CBF infeasible ticks %lld, failed %lld, relaxed "
+                "%lld, controller errors %lld, ticks with a clamped torque %.1f%%, motor-limited ticks %lld, "
+                "controller tick %.1f us, %.2f s wall",
+                method.c_str(), settingText(variant, r.params).c_str(), collision::toString(r.params.torque_limits),
+                static_cast<long long>(r.collision_instances), static_cast<long long>(r.steps_in_collision),
+                1e3 * r.time_in_collision, r.max_penetration, 1000.0 * r.mean_tracking_error,
                 1000.0 * r.max_tracking_error, static_cast<long long>(r.cbf_infeasible_ticks),
-                static_cast<long long>(r.cbf_failed_ticks), static_cast<long long>(r.controller_error_ticks),
-                100.0 * r.saturated_fraction, r.mean_tick_us, r.wall_seconds);
+                static_cast<long long>(r.cbf_failed_ticks), static_cast<long long>(r.cbf_relaxed_ticks),
+                static_cast<long long>(r.controller_error_ticks), 100.0 * r.saturated_fraction,
+                static_cast<long long>(r.motor_limited_ticks), r.mean_tick_us, r.wall_seconds);
   return b;
 }
 

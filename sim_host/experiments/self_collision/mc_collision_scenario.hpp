@@ -18,8 +18,12 @@
 // torques, and a joint PD around a q_des would be a fifth controller in the loop (the paper's comparison is of
 // the WBC-level methods). Control 1 kHz, physics 0.25 ms (dWorldStep), no ground, gravity on.
 //
-// Seeds: the only randomness is a small seeded perturbation of the initial joint angles (and so of everything
-// after it); a run is a function of its settings and seed (tested).
+// Seeds: what a seed varies is SeedVariation's (each draw uniform within its stated range, or Gaussian for the
+// sensor noise, from its own stream of the run's seed): the initial joint angles and rates, noise on the joint
+// angles and rates the controller reads (the true state is what the physics, the detector and the tracking
+// error use), and the manoeuvre's start phase and amplitude. The original sweep's variation is the joint angles
+// only (+-2 mrad); the tuning's is wider (mc_collision_tuning.hpp). A run is a function of its settings and seed
+// (tested).
 #pragma once
 
 #include <Eigen/Core>
@@ -32,6 +36,8 @@
 #include "firmware/wbc/robot_tasks.hpp"
 #include "rmpwbc/robots/mini_cheetah_model.hpp"
 #include "sim_host/experiments/self_collision/mc_collision_controller.hpp"
+#include "sim_host/experiments/self_collision/mc_collision_metrics.hpp"
+#include "sim_host/experiments/self_collision/mc_collision_params.hpp"
 
 namespace rmpwbc::sim::mc {
 
@@ -63,20 +69,36 @@ Eigen::Matrix3d weldedRotation();
 // joint rates that give the targets' velocities. Throws if that needs joint angles outside the limits.
 void manoeuvreState(const Manoeuvre& m, double t, Robot::ConfigVector& q, Robot::TangentVector& v);
 
+// What a seed varies, with the ranges it varies within. Zero switches a variation off.
+struct SeedVariation {
+  double joint_angle = 0.002;      // rad, uniform +- on each joint's initial angle
+  double joint_rate = 0.0;         // rad/s, uniform +- on each joint's initial rate
+  double sensor_angle_noise = 0.0; // rad, standard deviation of the noise on the angles the controller reads
+  double sensor_rate_noise = 0.0;  // rad/s, ... on the rates
+  double phase = 0.0;              // rad, uniform +- on the manoeuvre's start phase
+  double amplitude = 0.0;          // (-), the manoeuvre's amplitudes ax, ay scaled by a uniform 1 +- this
+};
+
 struct TrialSettings {
   CollisionMethod method = CollisionMethod::kNone;
-  double alpha = 10.0;             // 1/s: CBF a1 = a2 = alpha; APF and RMP kp = 2 alpha (m/s^2), as the paper
+  MethodParams params = paramsFromAlpha(10.0);  // every method's parameters (only `method`'s are used)
+  // 1/s, the gain this trial stands for on Fig. 6's axis (the original sweep's coupling); NaN for tuned settings.
+  double alpha = 10.0;
   double duration = 5.0;           // s
   std::uint64_t seed = 1;
   double control_period = 0.001;   // s
   double physics_step = 0.00025;   // s
-  double initial_joint_noise = 0.002;  // rad, uniform +- on each joint at t = 0 (seeded)
+  SeedVariation variation{};
   Manoeuvre manoeuvre{};
   bool record = false;             // keep the per-tick time series (for plots)
+  bool record_states = false;      // keep the true (q, v) of every tick (the scaling benchmark replays them)
 };
 
-// The controller settings of a trial (gains with units and reasons in the .cpp and sim_host/README.md).
-collision::FixedBaseCollisionConfig controllerConfig(CollisionMethod method, double alpha);
+// alpha and the paper's coupling on the trial's parameters (paramsFromAlpha).
+void setAlpha(TrialSettings& s, double alpha);
+
+// The manoeuvre this seed runs: start phase and amplitudes drawn within `variation` (mc_collision_scenario.cpp).
+Manoeuvre seededManoeuvre(const Manoeuvre& m, const SeedVariation& variation, std::uint64_t seed);
 
 struct CollisionPoint {
   double time = 0.0;                                   // s, start of the instance
@@ -90,27 +112,43 @@ struct TrialRecord {  // per control tick (record = true)
   std::vector<std::array<Eigen::Vector3d, kNumFeet>> actual;
   std::vector<double> min_clearance;  // m, over all pairs (physics state at the tick)
   std::vector<double> tick_seconds;   // controller update wall time
+  std::vector<Robot::ConfigVector> q;   // record_states: true state at the tick
+  std::vector<Robot::TangentVector> v;
 };
 
 struct TrialResult {
   CollisionMethod method = CollisionMethod::kNone;
   double alpha = 0.0;
+  MethodParams params{};
+  std::uint64_t seed = 0;
+  double period = 0.0;             // s, the manoeuvre's
   double duration = 0.0;
   // A collision instance is one contiguous interval of physics steps during which one pair's capsules overlap
   // (clearance < 0); two pairs overlapping at once are two instances.
   std::int64_t collision_instances = 0;
   std::vector<std::int64_t> instances_per_pair;  // indexed like collisionPairs()
   std::int64_t steps_in_collision = 0;           // physics steps with at least one overlap
+  double time_in_collision = 0.0;                // s, steps_in_collision x physics step
+  double pair_time_in_collision = 0.0;           // s, summed over pairs
   double max_penetration = 0.0;                  // m
   double min_clearance = 0.0;                    // m
   // Tracking error: |p_des - p| of each foot at each control tick, averaged over the ticks and the four feet.
   double mean_tracking_error = 0.0;              // m
   double max_tracking_error = 0.0;               // m
+  std::array<double, kNumFeet> mean_tracking_error_per_foot{};  // m, leg order FR FL HR HL
+  std::array<double, kNumFeet> max_tracking_error_per_foot{};
   std::int64_t ticks = 0;
   std::int64_t cbf_infeasible_ticks = 0;         // CBF-QP infeasible (fell back to the nominal acceleration)
   std::int64_t cbf_failed_ticks = 0;             // CBF-QP failed otherwise
+  std::int64_t cbf_relaxed_ticks = 0;            // slack CBF: at least one barrier row relaxed
   std::int64_t controller_error_ticks = 0;       // any other controller result than kOk (motors off that tick)
-  double saturated_fraction = 0.0;               // ticks with at least one torque clamped by the controller
+  std::int64_t saturation_ticks = 0;             // ticks with at least one torque clamped by the controller
+  std::int64_t motor_limited_ticks = 0;          // ticks on which the motor envelope cut a commanded torque
+  std::int64_t torque_projected_ticks = 0;       // torque limits for all: none/APF/RMP projected onto the box
+  double saturated_fraction = 0.0;               // saturation_ticks / ticks
+  // CBF-QP: barrier rows built, rows active at the solution, solver iterations (mean over ticks, max).
+  double mean_cbf_rows = 0.0, mean_cbf_active = 0.0, mean_qp_iterations = 0.0;
+  int max_cbf_rows = 0, max_cbf_active = 0, max_qp_iterations = 0;
   double mean_tick_us = 0.0;                     // controller update, wall clock
   double wall_seconds = 0.0;
   std::vector<CollisionPoint> collision_points;  // the first kMaxStoredPoints instances

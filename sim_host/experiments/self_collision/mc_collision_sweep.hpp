@@ -10,13 +10,14 @@
 #include <vector>
 
 #include "sim_host/experiments/self_collision/mc_collision_scenario.hpp"
+#include "sim_host/experiments/self_collision/mc_trial_pool.hpp"
 
 namespace rmpwbc::sim::mc {
 
 struct CollisionSweep {
   std::vector<double> alphas = {2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000};  // 1/s
   std::vector<CollisionMethod> methods = {CollisionMethod::kApf, CollisionMethod::kCbf, CollisionMethod::kRmp};
-  TrialSettings trial{};        // duration, seed, manoeuvre, periods; method and alpha are set per trial
+  TrialSettings trial{};        // duration, seed, manoeuvre, periods, parameters; method and alpha set per trial
   double top_view_alpha = 200;  // the alpha of the methods' Fig. 5 top views (must be one of `alphas`)
 };
 
@@ -27,7 +28,6 @@ void validateCollisionSweep(const CollisionSweep& sweep);
 // Trial i: 0 is "none" (alpha 0), then methods in order, alphas in order within each method.
 std::vector<TrialSettings> collisionSweepTrials(const CollisionSweep& sweep);
 
-using SweepProgress = std::function<void(std::size_t done, std::size_t total)>;
 std::vector<TrialResult> runCollisionSweep(const CollisionSweep& sweep, int threads, const SweepProgress& progress = {});
 
 }  // namespace rmpwbc::sim::mc

@@ -153,7 +153,7 @@ class FixedBaseCollisionController {
     int cbf_rows = 0;           // barrier rows in the QP (pairs within the activation distance)
     double cbf_max_slack = 0.0; // m/s^2, slack CBF: the largest slack (> 0: a row was relaxed)
     bool torque_projected = false;  // kAllMethods, not CBF: the acceleration was projected onto the torque box
-    int saturated_joints = 0;   // joints whose torque was clamped to the effort limit
+    int saturated_joints = 0;   // joints whose torque was clamped to the effort limit (by more than 1e-6 of it)
     double min_distance = std::numeric_limits<double>::infinity();  // m, over the commanded pairs
     double cbf_min_residual = std::numeric_limits<double>::infinity();  // min over rows of the barrier condition
   };
@@ -506,10 +506,9 @@ void FixedBaseCollisionController<Robot, kMaxPairs>::update(const Data& d, const
   out.tau += nonlinear_ + tau_extra_;
   for (int j = 0; j < kNumJoints; ++j) {
     const double lim = effort_limit_[j];
-    if (std::abs(out.tau[j]) > lim) {
-      ++st.saturated_joints;
-      out.tau[j] = std::clamp(out.tau[j], -lim, lim);
-    }
+    // Counted as saturated only beyond the QP's tolerance: a torque row met to 1e-9 is not a clamp.
+    if (std::abs(out.tau[j]) > lim * (1.0 + 1e-6)) ++st.saturated_joints;
+    out.tau[j] = std::clamp(out.tau[j], -lim, lim);
   }
   if (!out.tau.allFinite() || !out.qdd.allFinite()) {
     safeOutput(out);

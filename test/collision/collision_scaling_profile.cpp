@@ -18,14 +18,15 @@ void collectOff() { CALLGRIND_TOGGLE_COLLECT; }
 
 int main(int argc, char** argv) {
   const double duration = argc > 1 ? std::atof(argv[1]) : 0.5;
-  if (!(duration > 0.0) || duration > 5.0) {
-    std::fprintf(stderr, "usage: collision_scaling_profile [duration_s in (0, 5]]\n");
+  const double alpha = argc > 2 ? std::atof(argv[2]) : rmpwbc::sim::mc::kScalingAlpha;
+  if (!(duration > 0.0) || duration > 5.0 || !(alpha > 0.0)) {
+    std::fprintf(stderr, "usage: collision_scaling_profile [duration_s in (0, 5]] [cbf alpha > 0]\n");
     return 2;
   }
   const auto traj = rmpwbc::sim::mc::scalingTrajectory(duration);
   for (const char* method : {"cbf", "cbf-slack", "rmp"}) {
     for (int n : rmpwbc::sim::mc::scalingPairCounts()) {
-      const auto p = rmpwbc::sim::mc::measureScaling(method, n, traj, 1, collectOn, collectOff);
+      const auto p = rmpwbc::sim::mc::measureScaling(method, n, traj, 1, collectOn, collectOff, alpha);
       const std::string label = std::string("scaling=") + method + ":" + std::to_string(n) + ":" + std::to_string(p.ticks);
       CALLGRIND_DUMP_STATS_AT(label.c_str());
       std::printf("%s %d ticks %d rows %.2f active %.2f iterations %.2f leaves %.2f failed %d\n", method, n, p.ticks,

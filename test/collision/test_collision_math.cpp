@@ -370,7 +370,9 @@ TEST(SlackCbf, KktConditionsWhereTheHardOneIsInfeasible) {
   // Stationarity in a relaxed row's slack: rho_lin + rho_quad s = lambda_barrier + lambda_(s >= 0), with the
   // latter zero where s > 0: the relaxed rows' multipliers have reached the linear penalty.
   for (int k = 0; k < rows; ++k)
-    if (z[kJ + k] > 1e-6) EXPECT_GE(lambda[k], cfg.cbf_slack.linear * (1.0 - 1e-9)) << "row " << k;
+    if (z[kJ + k] > 1e-6) {
+      EXPECT_GE(lambda[k], cfg.cbf_slack.linear * (1.0 - 1e-9)) << "row " << k;
+    }
 }
 
 TEST(SlackCbf, ActivationDistanceBuildsRowsOnlyForClosePairs) {
@@ -385,10 +387,29 @@ TEST(SlackCbf, ActivationDistanceBuildsRowsOnlyForClosePairs) {
   EXPECT_EQ(out.status.cbf_rows, close);
   EXPECT_LT(close, s.cmd.num_pairs);
   for (int k = 0; k < near.cbfRowCount(); ++k) EXPECT_LT(near.pairTask(near.cbfRowPair(k)).x, 0.05);
-  // Here the far pairs' rows do not bind, so dropping them changes nothing.
-  Ctrl all(sim::mc::controllerConfig(CollisionMethod::kCbf, 50.0));
-  const Ctrl::Output o_all = run(all, s);
-  EXPECT_LT((out.qdd - o_all.qdd).norm(), 1e-8 * (1.0 + o_all.qdd.norm()));
+  // Dropping the far pairs' rows changes the solution exactly when one of them binds in the all-rows QP: at a small
+  // alpha rows bind for pairs far apart (the barrier lets h decay only slowly, whatever the distance), at a large
+  // one they do not.
+  for (double alpha : {50.0, 2000.0}) {
+    auto c = sim::mc::controllerConfig(CollisionMethod::kCbf, alpha);
+    Ctrl all(c);
+    c.cbf_activation_distance = 0.05;
+    Ctrl close_only(c);
+    const Ctrl::Output o_all = run(all, s);
+    const Ctrl::Output o_close = run(close_only, s);
+    ASSERT_EQ(o_all.status.qp, qp::QpStatus::kOptimal);
+    ASSERT_EQ(o_close.status.qp, qp::QpStatus::kOptimal);
+    int far_binding = 0;
+    for (int i = 0; i < s.cmd.num_pairs; ++i)
+      far_binding += all.cbfSolver().isInequalityActive(i) && all.pairTask(i).x >= 0.05 ? 1 : 0;
+    if (alpha == 50.0) {
+      EXPECT_GT(far_binding, 0) << "at alpha 50 some pair at 5 cm or more binds";
+      EXPECT_GT((o_close.qdd - o_all.qdd).norm(), 1e-3 * (1.0 + o_all.qdd.norm()));
+    } else {
+      EXPECT_EQ(far_binding, 0);
+      EXPECT_LT((o_close.qdd - o_all.qdd).norm(), 1e-8 * (1.0 + o_all.qdd.norm()));
+    }
+  }
 }
 
 // Torque limits given to all methods: none, APF and RMP project onto the torque box (nothing clamped afterwards);

@@ -2,6 +2,7 @@
 //   mc-sim collision-sweep [options]   the paper's Fig. 6 sweep (none once; APF, CBF, RMP at every alpha)
 //   mc-sim collision [options]         one trial, with its time series and top view
 //   mc-sim collision-tune [options]    the tuned comparison: search on training seeds, held-out evaluation
+//   mc-sim collision-scaling [options] the scaling replay (wall clock; instruction counts from callgrind's CSV)
 //   mc-sim print-config                the experiment's configuration file with the default values
 // Every method parameter is settable per run: --config FILE (a complete experiment file, strict) and then
 // --<key> VALUE for any key (e.g. --rmp.kd 60, --cbf.slack true; `mc-sim --help` lists them).
@@ -21,6 +22,7 @@
 #include "firmware/config/strict_number.hpp"
 #include "sim_host/experiments/self_collision/mc_collision_config_file.hpp"
 #include "sim_host/experiments/self_collision/mc_collision_outputs.hpp"
+#include "sim_host/experiments/self_collision/mc_collision_scaling_outputs.hpp"
 #include "sim_host/experiments/self_collision/mc_collision_sweep.hpp"
 #include "sim_host/experiments/self_collision/mc_collision_tune_outputs.hpp"
 #include "sim_host/experiments/self_collision/mc_collision_tuning.hpp"
@@ -40,6 +42,7 @@ void usage(std::FILE* out) {
                "                             [--refine-samples n] [--search-seed s] [--tune-duration s]\n"
                "                             [--eval-duration s] [--ablation-duration s] [--fig6-duration s]\n"
                "                             [--threads n] [--out dir] [parameters]\n"
+               "       mc-sim collision-scaling [--instructions scaling_instructions.csv] [--out dir]\n"
                "       mc-sim print-config\n"
                "parameters: --config FILE (complete, strict; see mc-sim print-config), then --<key> VALUE:\n");
   for (const ParamKey& k : methodParamKeys()) {
@@ -102,6 +105,7 @@ struct Options {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string out;
   std::string command_line;
+  std::string instructions;  // collision-scaling: callgrind's counts
 };
 
 Options parse(const std::string& command, int argc, char** argv) {
@@ -119,6 +123,7 @@ Options parse(const std::string& command, int argc, char** argv) {
   const bool sweep = command == "collision-sweep";
   const bool one = command == "collision";
   const bool tune = command == "collision-tune";
+  const bool scaling = command == "collision-scaling";
   for (int i = 2; i < argc; ++i) {
     const std::string flag = argv[i];
     if (flag == "--help" || flag == "-h") {
@@ -153,6 +158,8 @@ Options parse(const std::string& command, int argc, char** argv) {
     } else if (one && flag == "--alpha") {
       o.alpha = parseNumber(flag, value);
       o.alpha_given = true;
+    } else if (scaling && flag == "--instructions") {
+      o.instructions = value;
     } else if (tune && flag == "--training-seeds") {
       o.tune.training_seeds = parseInteger(flag, value, 1, 999999);
     } else if (tune && flag == "--held-out-seeds") {
@@ -180,7 +187,7 @@ Options parse(const std::string& command, int argc, char** argv) {
   o.sweep.trial.manoeuvre = manoeuvre;
   o.tune.trial.params = params;
   o.tune.trial.manoeuvre = manoeuvre;
-  if (o.out.empty()) o.out = sweep ? "out/collision-sweep" : tune ? "out/collision-tune" : "out/collision";
+  if (o.out.empty()) o.out = sweep ? "out/collision-sweep" : (tune || scaling) ? "out/collision-tune" : "out/collision";
   return o;
 }
 
@@ -271,6 +278,35 @@ int runTune(const Options& o) {
   return 0;
 }
 
+int runScaling(const Options& o) {
+  const InstructionCounts ic = o.instructions.empty() ? InstructionCounts{} : readInstructionCounts(o.instructions);
+  std::filesystem::create_directories(o.out);
+  const ScalingTrajectory traj = scalingTrajectory(5.0);
+  int active = 0;
+  for (int t : traj.active_ticks) active += t > 0 ? 1 : 0;
+  std::printf("collision-scaling: %zu ticks of the manoeuvre with amplitude x%.3f (closest approach %.1f mm), %d of "
+              "%zu cross-leg pairs ever within %.2f m; the %d most active: %d..%d ticks each\n",
+              traj.q.size(), traj.manoeuvre.ax / Manoeuvre{}.ax, 1e3 * kScalingClearance, active, traj.pairs.size(),
+              kScalingActivation, kScalingMaxPairs, traj.active_ticks[static_cast<std::size_t>(kScalingMaxPairs - 1)],
+              traj.active_ticks.front());
+  std::vector<ScalingPoint> points;
+  std::printf("%-10s %5s %10s %10s %8s %8s %8s %8s %8s %14s\n", "method", "pairs", "mean [us]", "p99 [us]", "within",
+              "rows", "active", "iter", "leaves", "instr/tick");
+  for (const char* m : {"cbf", "cbf-slack", "rmp"})
+    for (int n : scalingPairCounts()) {
+      points.push_back(measureScaling(m, n, traj));
+      const ScalingPoint& p = points.back();
+      const auto it = ic.find({p.method, p.pairs});
+      std::printf("%-10s %5d %10.1f %10.1f %8.2f %8.2f %8.2f %8.2f %8.2f %14.0f\n", m, n, p.mean_us, p.p99_us,
+                  p.within_mean, p.rows_mean, p.active_mean, p.iterations_mean, p.leaves_mean,
+                  it == ic.end() ? 0.0 : it->second);
+    }
+  writeScalingCsv(o.out + "/scaling.csv", points, ic);
+  writeScalingSvg(o.out + "/scaling.svg", points, ic, traj);
+  std::printf("wrote %s/{scaling.csv,scaling.svg}\n", o.out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -289,11 +325,13 @@ int main(int argc, char** argv) {
       std::fputs(experimentConfigText(MethodParams{}, Manoeuvre{}).c_str(), stdout);
       return 0;
     }
-    if (command != "collision-sweep" && command != "collision" && command != "collision-tune")
+    if (command != "collision-sweep" && command != "collision" && command != "collision-tune" &&
+        command != "collision-scaling")
       throw std::invalid_argument("unknown command: " + command);
     const Options o = parse(command, argc, argv);
     if (command == "collision-sweep") return runSweep(o);
     if (command == "collision-tune") return runTune(o);
+    if (command == "collision-scaling") return runScaling(o);
     return runOne(o);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mc-sim: %s\n", e.what());

@@ -72,7 +72,7 @@ ScalingTrajectory scalingTrajectory(double duration) {
     Robot::ConfigVector q;
     Robot::TangentVector v;
     manoeuvreState(t.manoeuvre, time, q, v);
-    manoeuvreFeet(t.manoeuvre, time, body);
+    manoeuvreFeet(Manoeuvre{}, time, body);  // the targets go through the other leg: the pairs are pushed together
     std::array<wbc::PointReference, kNumFeet> world{};
     for (std::size_t f = 0; f < world.size(); ++f)
       world[f] = {Rw * body[f].position, Rw * body[f].velocity, Rw * body[f].acceleration};
@@ -110,9 +110,18 @@ ScalingTrajectory scalingTrajectory(double duration) {
   return t;
 }
 
-collision::FixedBaseCollisionConfig scalingConfig(const std::string& method) {
-  MethodParams p = paramsFromAlpha(500.0);
-  p.rmp.kp = 1000.0;
+collision::FixedBaseCollisionConfig scalingConfig(const std::string& method, double alpha) {
+  MethodParams p;
+  p.cbf_alpha = alpha;
+  // The tuned RMP (docs/results/mc-collision-tuned), its switch-off distance the common activation distance.
+  p.rmp.kp = 20.24;
+  p.rmp.lp = 0.008533;
+  p.rmp.kd = 64.96;
+  p.rmp.vd = 0.09759;
+  p.rmp.mu = 0.3525;
+  p.rmp.lm = 0.02309;
+  p.rmp.eps_d = 0.01534;
+  p.rmp.eps_m = 0.001827;
   p.rmp.r = kScalingActivation;
   p.apf.range = kScalingActivation;
   p.cbf_activation_distance = kScalingActivation;
@@ -126,11 +135,11 @@ collision::FixedBaseCollisionConfig scalingConfig(const std::string& method) {
 }
 
 ScalingPoint measureScaling(const std::string& method, int pairs, const ScalingTrajectory& traj, int stride,
-                            void (*before)(), void (*after)()) {
+                            void (*before)(), void (*after)(), double alpha) {
   if (pairs < 1 || pairs > kScalingMaxPairs || pairs > static_cast<int>(traj.pairs.size()))
     throw std::invalid_argument("scaling: pairs must be in 1.." + std::to_string(kScalingMaxPairs));
   if (stride < 1) throw std::invalid_argument("scaling: stride >= 1");
-  ScalingController controller(scalingConfig(method));
+  ScalingController controller(scalingConfig(method, alpha));
   ScalingController::Command cmd;
   cmd.body_orientation.rotation = weldedRotation();
   cmd.num_pairs = pairs;
@@ -155,7 +164,12 @@ ScalingPoint measureScaling(const std::string& method, int pairs, const ScalingT
     const auto& st = out.status;
     if (st.result != ScalingController::Result::kOk) ++pt.failed_ticks;
     int within = 0;
-    for (int i = 0; i < pairs; ++i) within += controller.pairTask(i).x < kScalingActivation ? 1 : 0;
+    // The RMP's distances are the WBC's collision set's (the controller's own pair tasks are not evaluated for it).
+    for (int i = 0; i < pairs; ++i)
+      within += (method == "rmp" ? controller.wholeBodyController().collisionSet().entry(i).task.x
+                                 : controller.pairTask(i).x) < kScalingActivation
+                    ? 1
+                    : 0;
     pt.within_mean += within;
     pt.rows_mean += st.cbf_rows;
     pt.rows_max = std::max(pt.rows_max, st.cbf_rows);

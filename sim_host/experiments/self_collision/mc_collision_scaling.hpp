@@ -1,10 +1,12 @@
 // The scaling measurement that tests the paper's argument (RMPs scale better with the number of collision pairs
-// than a CBF-QP): one controller tick per state of the whole 5 s manoeuvre, replayed (kinematically: the states
-// the feet's targets define, so every method sees the same states), for N = 1 .. 64 distinct pairs that are
-// genuinely active: Mini Cheetah's shanks cut into 4 capsules each (mc_split_shank_model.hpp), the manoeuvre's
-// amplitude scaled so that the shanks come to `kScalingClearance` of each other without overlapping (a configuration
-// where pairs are close, as under a working avoidance), and the pairs ordered by how many ticks they spend within
-// the activation distance. CBF (hard and slack) rows and RMP leaves use the same activation distance.
+// than a CBF-QP): one controller tick per state of the whole 5 s manoeuvre, replayed kinematically so that every
+// method sees the same states, for N = 1 .. 64 distinct pairs that are genuinely active: Mini Cheetah's shanks cut
+// into 8 capsules each (mc_split_shank_model.hpp); the states those of the manoeuvre with its amplitude scaled so
+// that the shanks come to `kScalingClearance` of each other without overlapping (as under a working avoidance),
+// while the feet's targets are the original manoeuvre's, which goes through the other leg (so the nominal
+// acceleration pushes the close pairs together and the CBF's rows bind, the RMP's leaves approach); the pairs
+// ordered by how many ticks they spend within the activation distance. CBF (hard and slack) rows and RMP leaves use
+// the same activation distance.
 //
 // Reported per (method, N): mean, p99 and max of the controller's update() wall time, the CBF QP's rows, active
 // rows and iterations, the RMP's live leaves. The same replay runs under callgrind (collision_scaling_profile) for
@@ -23,6 +25,7 @@ namespace rmpwbc::sim::mc {
 
 inline constexpr double kScalingClearance = 0.003;      // m, the closest approach of the replayed manoeuvre
 inline constexpr double kScalingActivation = 0.05;      // m, CBF activation distance = RMP switch-off distance
+inline constexpr double kScalingAlpha = 100.0;          // 1/s, the CBF's: its rows bind on this trajectory
 
 struct ScalingTrajectory {
   Manoeuvre manoeuvre;
@@ -38,9 +41,10 @@ struct ScalingTrajectory {
 Manoeuvre closeManoeuvre(double clearance = kScalingClearance);
 ScalingTrajectory scalingTrajectory(double duration = 5.0);
 
-// "cbf" (hard rows), "cbf-slack", "rmp", "apf", "none", with the activation distance above and gains that make
-// the rows bind (CBF alpha 500, RMP kp 1000 with the untuned rest; the cost does not depend on the gains' values).
-collision::FixedBaseCollisionConfig scalingConfig(const std::string& method);
+// "cbf" (hard rows), "cbf-slack", "rmp", "apf", "none", with the activation distance above, torque limits known to
+// all, the CBF's alpha as given and the tuned RMP's parameters (mc-sim collision-tune's choice, with r = the
+// activation distance).
+collision::FixedBaseCollisionConfig scalingConfig(const std::string& method, double alpha);
 
 struct ScalingPoint {
   std::string method;
@@ -58,7 +62,7 @@ struct ScalingPoint {
 // Replays every `stride`-th state of `traj` through `method` with the first `pairs` pairs. `before`/`after`, if
 // given, run around each update() (callgrind's toggles).
 ScalingPoint measureScaling(const std::string& method, int pairs, const ScalingTrajectory& traj, int stride = 1,
-                            void (*before)() = nullptr, void (*after)() = nullptr);
+                            void (*before)() = nullptr, void (*after)() = nullptr, double alpha = kScalingAlpha);
 
 inline const std::vector<int>& scalingPairCounts() {
   static const std::vector<int> counts = {1, 2, 4, 8, 16, 32, 48, 64};

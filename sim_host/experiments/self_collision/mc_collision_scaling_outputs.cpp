@@ -67,15 +67,15 @@ void writeScalingSvg(const std::string& path, const std::vector<ScalingPoint>& p
                      const ScalingTrajectory& traj) {
   XyFigure fig;
   fig.title = "Scaling over the whole " + num(traj.q.size() * traj.control_period) +
-              " s manoeuvre (shanks 4 capsules each, closest approach " + num(1e3 * kScalingClearance) +
+              " s manoeuvre (shanks 8 capsules each, closest approach " + num(1e3 * kScalingClearance) +
               " mm; activation distance " + num(kScalingActivation) + " m for CBF rows and RMP leaves)";
   fig.columns = 3;
   fig.panel_width = 440;
   XyPanel wall{"(a) controller tick, wall clock (loaded machine)", "distinct pairs commanded", "us (solid mean, dashed p99)",
-               true, false, {}, {}};
+               true, true, {}, {}};
   XyPanel count{"(b) instructions per tick (callgrind)", "distinct pairs commanded", "instructions / tick", true, false,
                 {}, {}};
-  XyPanel qp{"(c) per tick: CBF rows / active rows / QP iterations, RMP live leaves", "distinct pairs commanded",
+  XyPanel qp{"(c) CBF rows, active rows, QP iterations; RMP leaves", "distinct pairs commanded",
              "count (mean over ticks)", true, false, {}, {}};
   for (const char* m : {"cbf", "cbf-slack", "rmp"}) {
     XySeries mean{m, {}, {}, {}, {}, color(m), true, 3.0, false, 1.0};

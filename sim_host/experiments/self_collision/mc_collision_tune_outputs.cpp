@@ -139,7 +139,7 @@ void writeTuneCandidatesCsv(const std::string& path, const TuneReport& rep) {
 
 void writeHeldOutRunsCsv(const std::string& path, const TuneReport& rep) {
   std::ostringstream o;
-  o << "variant,purpose,torque_limits,period_s,alpha,seed,duration_s,collision_instances,time_in_collision_s,"
+  o << "variant,purpose,change,torque_limits,period_s,alpha,seed,duration_s,collision_instances,time_in_collision_s,"
        "pair_time_in_collision_s,max_penetration_m,mean_tracking_error_m,max_tracking_error_m,"
        "mean_error_FR_m,mean_error_FL_m,mean_error_HR_m,mean_error_HL_m,max_error_FR_m,max_error_FL_m,"
        "max_error_HR_m,max_error_HL_m,saturation_ticks,motor_limited_ticks,torque_projected_ticks,"
@@ -147,7 +147,7 @@ void writeHeldOutRunsCsv(const std::string& path, const TuneReport& rep) {
        "max_cbf_active,mean_qp_iterations,max_qp_iterations,controller_error_ticks,ticks\n";
   for (const HeldOutRow& row : rep.held_out)
     for (const TrialResult& r : row.runs) {
-      o << row.variant << "," << row.purpose << "," << collision::toString(r.params.torque_limits) << ","
+      o << row.variant << "," << row.purpose << ",\"" << row.change << "\"," << collision::toString(r.params.torque_limits) << ","
         << num(r.period) << "," << num(row.alpha) << "," << r.seed << "," << num(r.duration) << ","
         << r.collision_instances << "," << num(r.time_in_collision) << "," << num(r.pair_time_in_collision) << ","
         << num(r.max_penetration) << "," << num(r.mean_tracking_error) << "," << num(r.max_tracking_error);
@@ -224,6 +224,24 @@ void writeTunedTableMarkdown(const std::string& path, const TuneReport& rep, con
     }
     o << " |\n";
   }
+  o << "\n## Ablation: the chosen RMP with one parameter (or group) back to its untuned value\n\n"
+    << rep.held_out_seeds.size() << " held-out seeds of " << fixed(sp.ablation_duration, 0)
+    << " s, period " << num(sp.trial.manoeuvre.period) << " s, torque limits known to all\n\n"
+    << "| set back to untuned | time in collision [ms] mean (max) | instances mean | deepest [mm] max | mean "
+       "tracking error [mm] mean ± sd |\n|---|---|---|---|---|\n";
+  if (const HeldOutRow* main_rmp = findRow(rep, "rmp", "main")) {
+    const Spread t = spreadOf(main_rmp->runs, timeMs), e = spreadOf(main_rmp->runs, errorMm);
+    o << "| nothing (as chosen; the " << fixed(sp.eval_duration, 0) << " s runs above) | " << fixed(t.mean, 1) << " ("
+      << fixed(t.max, 1) << ") | " << fixed(spreadOf(main_rmp->runs, instances).mean, 1) << " | "
+      << fixed(spreadOf(main_rmp->runs, depthMm).max, 1) << " | " << pm(e, 2) << " |\n";
+  }
+  for (const HeldOutRow& row : rep.held_out) {
+    if (row.purpose != "rmp ablation") continue;
+    const Spread t = spreadOf(row.runs, timeMs), n = spreadOf(row.runs, instances), d = spreadOf(row.runs, depthMm),
+                 e = spreadOf(row.runs, errorMm);
+    o << "| " << row.change << " | " << fixed(t.mean, 1) << " (" << fixed(t.max, 1) << ") | " << fixed(n.mean, 1)
+      << " | " << fixed(d.max, 1) << " | " << pm(e, 2) << " |\n";
+  }
   o << "\nDefinitions: " << kCollisionInstanceDefinition << " (instance); time in collision: physics steps after "
        "which at least one pair overlaps, times the step; " << kTrackingErrorDefinition << " (tracking error).\n";
   writeFile(path, o.str());
@@ -271,7 +289,8 @@ void writeTunedJson(const std::string& path, const TuneReport& rep, const std::s
       if (row.variant != c.variant || row.purpose == "fig6") continue;
       const Spread t = spreadOf(row.runs, timeMs), n = spreadOf(row.runs, instances), d = spreadOf(row.runs, depthMm),
                    e = spreadOf(row.runs, errorMm), m = spreadOf(row.runs, maxErrorMm);
-      o << (first ? "" : ", ") << "\"" << row.purpose << " " << num(row.period) << " s\": {\"time_in_collision_ms\": ["
+      o << (first ? "" : ", ") << "\"" << row.purpose << (row.change.empty() ? "" : ": ") << row.change << " "
+        << num(row.period) << " s\": {\"time_in_collision_ms\": ["
         << json(t.mean) << ", " << json(t.sd) << ", " << json(t.min) << ", " << json(t.max) << "], \"instances\": ["
         << json(n.mean) << ", " << json(n.sd) << ", " << json(n.min) << ", " << json(n.max) << "], \"deepest_mm\": ["
         << json(d.mean) << ", " << json(d.sd) << ", " << json(d.min) << ", " << json(d.max)
@@ -409,6 +428,12 @@ void printTunedTable(std::FILE* out, const TuneReport& rep) {
                    rel.mean);
     }
   }
+  std::fprintf(out, "\nchosen RMP with one parameter (group) back to its untuned value (time in collision [ms] mean, "
+                    "deepest [mm] max, tracking [mm] mean):\n");
+  for (const HeldOutRow& row : rep.held_out)
+    if (row.purpose == "rmp ablation")
+      std::fprintf(out, "  %-32s %8.1f %6.1f %7.2f\n", row.change.c_str(), spreadOf(row.runs, timeMs).mean,
+                   spreadOf(row.runs, depthMm).max, spreadOf(row.runs, errorMm).mean);
   std::fprintf(out, "\nperiod ablation (time in collision [ms] mean / tracking [mm] mean):\n");
   for (const VariantChoice& c : rep.choices) {
     std::fprintf(out, "  %-17s", c.variant.c_str());

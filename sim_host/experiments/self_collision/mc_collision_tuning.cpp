@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace rmpwbc::sim::mc {
@@ -161,11 +162,40 @@ TuneReport runCollisionTuning(const TuneSpec& spec, int threads, const TuneProgr
       addRow(c, "fig6", p, spec.trial.manoeuvre.period, a);
     }
   }
+  for (const VariantChoice& c : rep.choices) {
+    if (c.variant != "rmp") continue;
+    const MethodParams chosen = rep.candidates[static_cast<std::size_t>(c.selected)].params;
+    const rmp::CollisionRmpParams untuned = MethodParams::defaultRmp();
+    const std::vector<std::pair<std::string, std::vector<std::pair<const char*, double>>>> changes = {
+        {"kd", {{"rmp.kd", untuned.kd}}},
+        {"eps_d", {{"rmp.eps_d", untuned.eps_d}}},
+        {"kd, eps_d (damping untuned)", {{"rmp.kd", untuned.kd}, {"rmp.eps_d", untuned.eps_d}}},
+        {"mu", {{"rmp.mu", untuned.mu}}},
+        {"eps_m", {{"rmp.eps_m", untuned.eps_m}}},
+        {"lm", {{"rmp.lm", untuned.lm}}},
+        {"mu, eps_m, lm (metric untuned)", {{"rmp.mu", untuned.mu}, {"rmp.eps_m", untuned.eps_m}, {"rmp.lm", untuned.lm}}},
+        {"vd", {{"rmp.vd", untuned.vd}}},
+        {"r", {{"rmp.r", untuned.r}}},
+        {"lp", {{"rmp.lp", untuned.lp}}},
+        {"kp", {{"rmp.kp", untuned.kp}}},
+    };
+    for (const auto& [label, keys] : changes) {
+      MethodParams p = chosen;
+      for (const auto& [key, value] : keys) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.17g", value);
+        setMethodParam(p, key, text, "rmp ablation");
+      }
+      addRow(c, "rmp ablation", p, spec.trial.manoeuvre.period, std::numeric_limits<double>::quiet_NaN());
+      rep.held_out.back().change = label;
+    }
+  }
   std::vector<TrialSettings> trials;
   for (const HeldOutRow& row : rep.held_out) {
-    const double duration = row.purpose == "fig6"              ? spec.fig6_duration
-                            : row.purpose == "period ablation" ? spec.ablation_duration
-                                                               : spec.eval_duration;
+    const double duration = row.purpose == "fig6" ? spec.fig6_duration
+                            : (row.purpose == "period ablation" || row.purpose == "rmp ablation")
+                                ? spec.ablation_duration
+                                : spec.eval_duration;
     for (std::uint64_t s : rep.held_out_seeds) {
       TrialSettings t = trialFor(spec, row.method, row.params, s, duration);
       t.manoeuvre.period = row.period;

@@ -6,7 +6,9 @@
 //      picks again over both stages;
 //   3. every variant's chosen setting (and none) on the held-out seeds: with the torque limits known to all
 //      methods (as tuned) and to none; at the manoeuvre periods of the ablation; and Fig. 6 redrawn around the
-//      chosen settings (each method's primary gain over the original alphas, the rest as chosen).
+//      chosen settings (each method's primary gain over the original alphas, the rest as chosen); and the chosen
+//      RMP with one parameter (or one group: the damping, the metric) at a time set back to its untuned value,
+//      which says which parameter the tuned RMP's result rests on.
 //
 // Training and held-out seeds come from SeedSplit (disjoint by construction). What a seed varies:
 // tuningVariation(). The tuning runs with the torque limits known to all methods.
@@ -46,11 +48,12 @@ void validateTuneSpec(const TuneSpec& spec);
 // One held-out evaluation: a variant's chosen setting under one torque-limit mode at one manoeuvre period.
 struct HeldOutRow {
   std::string variant;
-  std::string purpose;   // "main", "torque limits none", "period ablation", "fig6"
+  std::string purpose;   // "main", "torque limits none", "period ablation", "fig6", "rmp ablation"
   collision::CollisionMethod method = collision::CollisionMethod::kNone;
   MethodParams params{};
   double period = 0.05;
   double alpha = std::numeric_limits<double>::quiet_NaN();  // fig6: the gain on the axis
+  std::string change;    // rmp ablation: which parameters were set back to their untuned values
   std::vector<TrialResult> runs;  // one per held-out seed
 };
 

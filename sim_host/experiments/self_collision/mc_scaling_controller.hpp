@@ -1,5 +1,5 @@
 // The scaling measurement's controller: the fixed-base collision controller (and its WBC) for Mini Cheetah with
-// split shanks (mc_split_shank_model.hpp), up to 64 commanded pairs, each compiled once
+// shanks split into 8 capsules each (mc_split_shank_model.hpp), up to 64 commanded pairs, each compiled once
 // (mc_scaling_controller.cpp) like the experiment's own (mc_collision_controller.hpp).
 #pragma once
 
@@ -7,7 +7,7 @@
 #include "sim_host/experiments/self_collision/mc_split_shank_model.hpp"
 
 namespace rmpwbc::sim::mc {
-inline constexpr int kScalingSegments = 4;
+inline constexpr int kScalingSegments = 8;
 using ScalingRobot = SplitShankMiniCheetah<kScalingSegments>;
 inline constexpr int kScalingMaxPairs = 64;
 }  // namespace rmpwbc::sim::mc

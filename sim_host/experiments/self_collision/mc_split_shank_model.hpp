@@ -1,8 +1,9 @@
 // Mini Cheetah with each shank's capsule cut into kSegments shorter capsules of the same radius (thighs as they
 // are): the same robot, dynamics and kinematics (every static function is MiniCheetah's), but more distinct
 // capsule pairs that are close at the same time. The scaling measurement's robot: the paper's argument is about
-// the cost of many genuinely active pairs, and the real robot has only 4 neighbouring shank pairs; with 4
-// segments the neighbouring shanks give 64 distinct pairs, each with its own witness points.
+// the cost of many genuinely active pairs, and the real robot has only 4 neighbouring shank pairs; with 8
+// segments the neighbouring shanks give 256 distinct pairs, each with its own witness points, of which the lower
+// segments' pairs are close whenever the feet are.
 #pragma once
 
 #include <array>

@@ -28,12 +28,12 @@ FUZZ_SECONDS ?= 60
 # the whole code. The Release build, the package and ThreadSanitizer stay on GCC.
 SANITIZER_FLAGS := -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1 -fno-omit-frame-pointer"
 SANITIZER_CXX ?= clang++-14
-# ThreadSanitizer runs over the tests that start threads: sweep workers of Pat and Mini Cheetah (of Pat's, one
+# ThreadSanitizer runs over the tests that start threads: sweep and tuning workers of Pat and Mini Cheetah (of Pat's, one
 # TinyPushSweep test: the others share its fixture's threaded run, which each test process would repeat), parallel
 # ODE worlds, and pat-firmware's threads: the MPC thread with its lock-free rings in the closed loop
 # (test_mpc_worker), the SPSC ring and the lockstep transport across threads (test_process_transports).
-TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_sim_world test_sim_stand test_mpc_worker \
-              test_process_transports
+TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_mc_collision_tuning test_sim_world test_sim_stand \
+              test_mpc_worker test_process_transports
 TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport
 
 .PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep collision-tune sweep hil \

@@ -22,7 +22,9 @@ void replay(benchmark::State& state, const char* method) {
   rmpwbc::sim::mc::ScalingPoint p;
   for (auto _ : state) {
     p = rmpwbc::sim::mc::measureScaling(method, pairs, t);
-    benchmark::DoNotOptimize(p.mean_us);
+    // Not DoNotOptimize(p.mean_us): Google Benchmark 1.7's "+m,r" constraint on a double read back garbage under
+    // GCC 12 here; the replay is an opaque library call anyway.
+    benchmark::ClobberMemory();
   }
   state.counters["pairs"] = pairs;
   state.counters["tick_mean_us"] = p.mean_us;

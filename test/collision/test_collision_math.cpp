@@ -251,8 +251,9 @@ TEST(CbfQp, InfeasibleIsCountedAndFallsBackToTheNominalAcceleration) {
 
 TEST(FixedBaseCollisionController, NoAllocationOnTheTickForAllMethodsAndVariants) {
   if (!allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable (sanitizer build)";
-  for (int variant = 0; variant < 6; ++variant) {
-    // none, APF, CBF, RMP; then the slack CBF and the RMP with torque limits for all (the projection QP).
+  for (int variant = 0; variant < 7; ++variant) {
+    // none, APF, CBF, RMP; then the slack CBF, the RMP with torque limits for all (the projection QP) and the RMP
+    // with the fixed-base attractor metric (the joint block's factorisation).
     const CollisionMethod m = variant < 4 ? static_cast<CollisionMethod>(variant)
                                           : (variant == 4 ? CollisionMethod::kCbf : CollisionMethod::kRmp);
     State s = mcState<kPairs>(kClosing);
@@ -260,6 +261,7 @@ TEST(FixedBaseCollisionController, NoAllocationOnTheTickForAllMethodsAndVariants
     cfg.cbf_slack.enabled = variant == 4;
     cfg.cbf_activation_distance = variant == 4 ? 0.05 : cfg.cbf_activation_distance;
     if (variant == 5) cfg.torque_limits = collision::TorqueLimitMode::kAllMethods;
+    cfg.wbc.attractor_metric_fixed_base = variant == 6;
     Ctrl c(cfg);
     Ctrl::Output out;
     std::size_t allocations = 0;

@@ -1,5 +1,5 @@
-// Shared set-up of the collision tests and the scaling benchmark: Mini Cheetah welded upside down on its
-// manoeuvre at time t, the model evaluated, and a controller command with the feet's targets and the pairs.
+// Shared set-up of the collision tests: Mini Cheetah welded upside down on its manoeuvre at time t, the model
+// evaluated, and a controller command with the feet's targets and the pairs.
 #pragma once
 
 #include <array>
@@ -17,7 +17,7 @@ struct McState {
   typename Ctrl::Command cmd;
 };
 
-// `pairs` copies of the scenario's 24 pairs list, cycled (replicated pairs for the scaling benchmark).
+// The first `pairs` of the scenario's 24 pairs (cycled if more are asked for).
 template <int kPairs>
 McState<kPairs> mcState(double t, int pairs = sim::mc::kMaxPairs, const sim::mc::Manoeuvre& m = {}) {
   McState<kPairs> s;

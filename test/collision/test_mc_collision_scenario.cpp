@@ -67,7 +67,7 @@ TEST(McScenario, WithoutAvoidanceTheShanksCollideInEveryCycle) {
 TEST(McScenario, DeterministicPerSeed) {
   TrialSettings s;
   s.method = CollisionMethod::kRmp;
-  setAlpha(s, 200.0);
+  setAlpha(s, 200.0);  // a trial's gains are its params now; alpha alone is only the label on Fig. 6's axis
   s.duration = 0.1;
   s.record = true;
   s.seed = 3;

@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
-  Mini Cheetah, the quadruped of the paper's high-speed self-collision test, written from
-  shared/robots/DATASHEET.md (source: the public MIT Cheetah-Software model). Units SI. Body frame x forward,
+  Mini Cheetah, the quadruped of the paper's high-speed self-collision test, written from the robots' data sheet
+  (docs/robots.md; its source: the public MIT Cheetah-Software model). Units SI. Body frame x forward,
   y left, z up. Leg order FR, FL, HR, HL (the order of the data sheet's source, and of docs/model-api.md);
   per leg abduction (x), hip (y), knee (y). Right-leg y offsets and the y-products of inertia are the left ones
   mirrored; hind legs use the front legs' link data (x offsets of the joints mirrored only).

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  Pat, the point-foot biped of the paper (rmp-wbc-legged.tex), written from shared/robots/DATASHEET.md.
+  Pat, the point-foot biped of the paper (Marew et al.), written from the robots' data sheet (docs/robots.md).
   Units SI. Body frame x forward, y left, z up. Leg order: left, then right; per leg abduction (x), hip (y),
   knee (y). Right-leg y offsets and the y-products of inertia are the left ones mirrored.
   Every choice the data sheet leaves open is listed in codegen/README.md ("Pat: choices").

@@ -121,7 +121,7 @@ void readLocomotionConfig(config::ConfigFile& f, LocomotionConfig& c) {
           ? SwingJointTargets::kAcceleration
           : SwingJointTargets::kKinematics;
   // [body]
-  // Range from Pat's legs (DATASHEET.md, pat.urdf): base to hip 0.068 m + thigh 0.2085 m + shank 0.23 m = 0.507 m
+  // Range from Pat's legs (the robots' data sheet, pat.urdf): base to hip 0.068 m + thigh 0.2085 m + shank 0.23 m = 0.507 m
   // with a straight knee, where the leg Jacobian is singular; 0.48 m keeps a knee bend. Below 0.30 m the base is
   // within 5 cm of the fall criterion (0.25 m).
   c.body_height = f.getDouble("body.height", c.body_height, 0.30, 0.48);

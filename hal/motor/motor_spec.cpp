@@ -5,7 +5,7 @@
 namespace rmpwbc::hal::motor {
 namespace {
 
-// Order follows MotorType. Facts from shared/robots/DATASHEET.md:
+// Order follows MotorType. Facts from the robots' data sheet (docs/robots.md):
 //  - AK80-9: +-12.5 rad, +-25.64 rad/s (V2 firmware), +-18 N m, kp 0..500, kd 0..5; Kt 0.091, R 0.173, peak 2.0
 //  - AK60-6: +-12.5 rad, +-50 rad/s, +-15 N m, kp 0..500, kd 0..5; Kt 0.068, R 0.262, peak 1.5
 //  - Mini Cheetah: Kt 0.05, R 0.173, peak 3 N m, gear 6. Its controller's protocol ranges (+-12.5 rad,

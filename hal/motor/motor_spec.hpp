@@ -2,7 +2,8 @@
 // ends must agree on them, or every value is wrong) and the physical constants the emulator uses.
 //
 // All values are on the motor's output shaft (after its internal planetary gear), as the motor controller
-// reports and takes them. Source: shared/robots/DATASHEET.md.
+// reports and takes them. Source: the robots' data sheet
+// supplied with the paper (not in this repository; docs/robots.md lists what it says).
 #pragma once
 
 #include <cstdint>

@@ -7,6 +7,8 @@
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libode-dev libtinyxml2-dev nlohmann-json3-dev
           libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache libcli11-dev libzstd-dev)
+# python3 (its minimal standard library is enough) runs the Markdown link check (test/lint/check_markdown_links.py).
+packages+=(python3-minimal)
 # The replay page and the log checks (tools/replay: node and npm; Chromium for the headless page test). A node
 # that did not come from Debian (e.g. NodeSource's, which carries its own npm) is kept.
 packages+=(chromium)

@@ -44,7 +44,7 @@ target_compile_definitions(rmpwbc_options INTERFACE EIGEN_STACK_ALLOCATION_LIMIT
 # Products whose rows + columns + depth stay below 64 are evaluated coefficient by coefficient instead of through
 # Eigen's blocked GEMM kernel (default threshold 20): the controller's products are 3-14 rows by 12 (null-space
 # projection, Kalman filter, RMP pullbacks), where the kernel's packing costs more than the arithmetic. Measured
-# on push-sweep trials: 3-4 % less CPU overall (README, "Speed"). One value project-wide, like the limit above.
+# on push-sweep trials: 3-4 % less CPU overall (docs/timing.md, "Simulation speed"). One value project-wide, like the limit above.
 target_compile_definitions(rmpwbc_options INTERFACE EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=64)
 if(RMPWBC_MARCH)
   # With AVX/AVX-512, GCC 12 reports -Wmaybe-uninitialized (the `__Y = __Y` idiom of its intrinsics headers) and

@@ -78,7 +78,7 @@ bench: deps
 	@cmake --build $(BENCH_BUILD) -j $(JOBS) --target $$(cat $(BENCH_BUILD)/benchmarks.txt)
 	@scripts/run-benchmarks.sh $(BENCH_BUILD)
 
-# The whole suite under ASan + UBSan, in CI (README, "Bad input, faults, fuzzing, sanitizers"). The allocation
+# The whole suite under ASan + UBSan, in CI (docs/testing.md, "Sanitizers"). The allocation
 # tests skip themselves (ASan's allocator cannot be interposed); the instruction budget is a Release-only test.
 debug-test: deps
 	@scripts/install-deps.sh clang
@@ -139,7 +139,7 @@ collision-sweep: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target mc-sim
 	@$(BUILD)/sim_host/mc-sim collision-sweep --out out/collision-sweep
 
-# The tuned comparison (README, "Mini Cheetah high-speed self-collision"): the search on the training seeds, every
+# The tuned comparison (docs/experiments/self-collision.md): the search on the training seeds, every
 # method's choice on the held-out seeds, the ablations, then the scaling replay (wall clock, and instructions per
 # tick under callgrind). TUNE_ARGS= passes options to mc-sim collision-tune (e.g. --samples 32 for a quick run).
 TUNE_OUT ?= out/collision-tune

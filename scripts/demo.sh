@@ -2,7 +2,7 @@
 # The README's main command (after `make build`): the default demonstration. Pat steps in place under the full
 # controller (the paper's 0.6 s gait, pat.cfg), then the paper's Fig. 4(b) push (125 N toward +y for 20 ms during a
 # right swing) under each strategy, on the 0.4 s gait (pat-0.4s-gait.cfg): with the paper's gait no force shows
-# Fig. 4(b)'s contrast here (README, "Push-recovery sweep");
+# Fig. 4(b)'s contrast here (docs/experiments/push-recovery.md);
 # every run also as an MCAP log (Foxglove, pat-sim view). Then the figures: Fig. 4(b) snapshots and Fig. 4(a) foot
 # paths with the stepping regions (tools/replay/figures.mjs, from the logs), the replay page in headless Chromium
 # at two instants (tools/replay/check_page.mjs), and a small push sweep's polar plots (pat-sim sweep).

@@ -1,4 +1,4 @@
-// pat-firmware: the program that runs Pat. See --help and firmware/app/README.md.
+// pat-firmware: the program that runs Pat. See --help and docs/firmware.md.
 #include <csignal>
 #include <cstdio>
 #include <cstring>

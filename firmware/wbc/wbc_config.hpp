@@ -36,7 +36,7 @@ struct WbcConfig {
   // Lambda = (J A^-1 J^T)^+ from the floating-base inverse inertia (default, the paper's: the base may move) or
   // from the joint block only, as if the base were welded (A^-1 replaced by blockdiag(0, A_jj^-1)). For a robot
   // whose base really is held (Mini Cheetah's fixed-base experiment) the second is the feet's true effective
-  // mass; it weighs the attractors against the collision RMPs differently (an ablation, sim_host/README.md).
+  // mass; it weighs the attractors against the collision RMPs differently (an ablation, docs/experiments/self-collision.md).
   bool attractor_metric_fixed_base = false;
   rmp::CollisionRmpParams collision{};        // see rmp/collision_rmp.hpp (ours; the paper gives none)
 

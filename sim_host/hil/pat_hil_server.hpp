@@ -24,7 +24,7 @@
 
 namespace rmpwbc::sim {
 
-// What --fault injects from its time on (the firmware-path rows of the README's fault table):
+// What --fault injects from its time on (the firmware-path rows of the fault table, docs/faults-and-bad-input.md):
 enum class HilFaultKind : std::uint8_t {
   kSilenceMotor,   // motor:<id>        the motor stops answering
   kSilenceAllMotors,  // motors         every motor stops answering

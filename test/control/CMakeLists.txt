@@ -42,7 +42,7 @@ rmpwbc_add_test(test_mpc_handoff SOURCES test_mpc_handoff.cpp
 rmpwbc_add_test(test_pat_sim_command_line SOURCES test_pat_sim_command_line.cpp LABELS control)
 target_compile_definitions(test_pat_sim_command_line PRIVATE RMPWBC_PAT_SIM="$<TARGET_FILE:pat-sim>")
 add_dependencies(test_pat_sim_command_line pat-sim)
-# Fault injection in the closed loop (issue 18): each fault class of the README's table gets its defined reaction.
+# Fault injection in the closed loop (issue 18): each fault class of the fault table (docs/faults-and-bad-input.md) gets its defined reaction.
 rmpwbc_add_test(test_fault_injection SOURCES test_fault_injection.cpp LIBS rmpwbc::fault_injection LABELS control)
 # Development probe (not a test): the shank collision RMP's terms in a push's crossing step; see crossing_probe.cpp.
 add_executable(crossing_probe crossing_probe.cpp)

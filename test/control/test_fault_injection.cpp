@@ -1,4 +1,4 @@
-// Fault injection in Pat's closed loop (issue 18, item 3): every fault class of the README's fault table gets its
+// Fault injection in Pat's closed loop (issue 18, item 3): every fault class of the fault table (docs/faults-and-bad-input.md) gets its
 // defined reaction. Stops: detected within the supervisor's tolerance, with the expected reason, in the log, the
 // motors left without stiffness or torque (damping, then off after the damping time); degrading faults (mocap,
 // corrupt frames): no stop, no fall, and the fault is visible in the sensor flags.

@@ -142,7 +142,7 @@ TEST(LocomotionClosedLoop, WeightShiftBringsTheCoMToRestBesideTheFirstStanceFoot
   ASSERT_TRUE(lifted) << "no lift-off within 3 s";
   EXPECT_LT(shift_end_stance_slide, 0.005) << "m, stance foot slid during the shift";
   // The other foot carries little of the weight at the end of the shift and creeps a few millimetres (8.7 mm
-  // measured); a shift too fast for the friction cone slid it 3.5 cm (sim_host/README.md).
+  // measured); a shift too fast for the friction cone slid it 3.5 cm (docs/results/push-fig4b-paper-gait/README.md).
   EXPECT_LT(shift_end_swing_slide, 0.015) << "m, other foot slid during the shift";
   EXPECT_LT(shift_end_speed, 0.1) << "m/s, CoM speed at the end of the shift";
   EXPECT_NEAR(liftoff_time - command_time,

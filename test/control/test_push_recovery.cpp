@@ -4,7 +4,7 @@
 //
 // On the shipped configuration (sim_host/config/pat.cfg, the paper's 0.6 s gait), statements that hold on every
 // one of seeds 1-6 (measured over seeds 1-20: `pat-sim sweep --forces 30:120:10 --directions 90 --instants T2
-// --strategies baseline,proposed,no-avoidance --seeds 20`, sim_host/README.md):
+// --strategies baseline,proposed,no-avoidance --seeds 20`, docs/results/push-fig4b-paper-gait/README.md):
 //   30 N: every strategy recovers without crossing;
 //   40 N: the baseline, whose region forbids crossing, never crosses and falls; the proposed strategy crosses on
 //         5 of the 6 seeds (on seed 6 its collision RMP keeps a foothold planned 2.6 cm across from being crossed)
@@ -15,7 +15,7 @@
 // without collision on 15, collides on 0; no-avoidance collides on 12; the paper's Fig. 4(b) case (baseline falls,
 // no-avoidance crosses and collides, proposed crosses without a collision and recovers) on 8 of 20. Before kd was
 // raised from 10 (the 0.4 s gait's value) the proposed strategy collided on 13 of 20 and the Fig. 4(b) case
-// appeared on none (sim_host/README.md, "Collision RMPs in this gait's
+// appeared on none (docs/results/push-fig4b-paper-gait/README.md, "Collision RMPs in this gait's
 // crossing steps"). The 0.4 s gait's Fig. 4(b) (pat-0.4s-gait.cfg, 125 N) is tested below as before.
 #include <gtest/gtest.h>
 #include <unistd.h>

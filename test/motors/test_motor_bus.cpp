@@ -239,7 +239,7 @@ TEST(MotorBus, AReportedErrorCodeFlagsTheJoint) {
 }
 
 // A reply whose velocity field sits at its full-scale code (either end) is a clamped reading: the joint is
-// flagged (recorded, not a stop: README, fault table) and the motor's counter grows; the next
+// flagged (recorded, not a stop: docs/faults-and-bad-input.md) and the motor's counter grows; the next
 // ordinary reply clears the flag.
 TEST(MotorBus, AVelocityAtFullScaleFlagsTheJoint) {
   PatBus pat;

@@ -1,6 +1,6 @@
 // pat-motor-emulator: Pat's six emulated MIT-mode motor controllers on a real SocketCAN interface, so that the
 // robot firmware can run against "motors" on a kernel CAN stack (the kernel test bench, a desktop with vcan).
-// See --help and sim_host/README.md. The emulator is a host program: it uses the wall clock and signals; the
+// See --help and docs/simulator.md. The emulator is a host program: it uses the wall clock and signals; the
 // motors' model and the joints' integration are the simulator's (sim_host/motors).
 #include <csignal>
 #include <cstdio>

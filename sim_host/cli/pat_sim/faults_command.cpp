@@ -1,4 +1,4 @@
-// pat-sim faults: injects each fault class into Pat's closed loop and prints the fault table of the README.
+// pat-sim faults: injects each fault class into Pat's closed loop and prints the fault table (docs/faults-and-bad-input.md).
 #include <cstdio>
 #include <fstream>
 #include <memory>

@@ -6,7 +6,7 @@
 //
 // Where the fault enters: motor and bus faults through the emulated motors and the in-process CAN bus (the same
 // driver code as on the robot); sensor faults through the simulator's sensor hook (what a broken IMU, cable or
-// driver would hand the controller); the QP failing through the whole-body controller's QP settings. Used by `pat-sim faults` (the README's table) and its test.
+// driver would hand the controller); the QP failing through the whole-body controller's QP settings. Used by `pat-sim faults` (the table in docs/faults-and-bad-input.md) and its test.
 #pragma once
 
 #include <cstdint>
@@ -96,7 +96,7 @@ struct FaultRunResult {
 
 FaultRunResult runFaultScenario(FaultClass fault, const FaultRunOptions& options = {});
 
-// The Markdown table of the README (one row per result).
+// The Markdown table of docs/faults-and-bad-input.md (one row per result).
 std::string formatFaultTable(const std::vector<FaultRunResult>& results, const FaultRunOptions& options);
 
 }  // namespace rmpwbc::sim

@@ -60,7 +60,7 @@ struct Fig4bRow {
 std::vector<Fig4bRow> fig4bCases(const std::vector<PushTrialResult>& results);
 std::string formatFig4bCases(const std::vector<Fig4bRow>& rows);  // Markdown table
 
-// Table I of this sweep next to the paper's (Markdown, for the README).
+// Table I of this sweep next to the paper's (Markdown, for docs/experiments/push-recovery.md).
 std::string formatPaperComparison(const PushSweepPlan& plan, const PushSweepSummary& summary);
 
 }  // namespace rmpwbc::sim

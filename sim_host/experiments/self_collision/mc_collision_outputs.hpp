@@ -12,7 +12,7 @@
 
 namespace rmpwbc::sim::mc {
 
-// The definitions written into every output (and the README).
+// The definitions written into every output (and docs/experiments/self-collision.md).
 extern const char* const kCollisionInstanceDefinition;
 extern const char* const kTrackingErrorDefinition;
 

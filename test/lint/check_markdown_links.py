@@ -3,7 +3,7 @@
 
 Checked in each Markdown file: inline links and images ([text](target), ![alt](target)), reference definitions
 ([id]: target) and the src/href of HTML tags. A relative target must name a file or folder that exists and lies
-inside the repository root (a link that climbs out of it, `../shared/x.md` from the top, fails even when the file
+inside the repository root (a link that climbs out of it, `../elsewhere/x.md` from the top, fails even when the file
 exists there: a clone of this repository alone would not have it). An #anchor must match a heading of the target
 Markdown file (or of the file itself for `#anchor`), by GitHub's rule: the heading's text without its Markdown
 (code ticks, emphasis, links), lower-cased, every character that is not a letter, digit, space, '-' or '_'

@@ -3,7 +3,7 @@
 # paper's 0.6 s gait, pat.cfg). Pat steps in place under the full controller, walks forward at 0.2 m/s, then takes
 # the paper's Fig. 4(b) push under each strategy: 80 N toward +y (the left, stance foot's side) for 20 ms in the
 # double stance before a right swing (T1), seed 101, one of the seeds where the case holds (6 of 10 training seeds,
-# 10 of 20 held-out ones: sim_host/README.md, "After the push"): the baseline cannot cross and falls, the extended
+# 10 of 20 held-out ones: docs/experiments/push-recovery.md): the baseline cannot cross and falls, the extended
 # region crosses, colliding without the collision RMPs and cleanly with them. Every run also as an MCAP log
 # (Foxglove, pat-sim view). Then the figures: Fig. 4(b) snapshots and Fig. 4(a) foot
 # paths with the stepping regions (tools/replay/figures.mjs, from the logs), the replay page in headless Chromium

@@ -11,7 +11,7 @@
 //   than with them; the case itself (per seed: baseline falls, no-avoidance collides, proposed crosses clear and
 //   recovers) on a share of the seeds. Run as a branched sweep. Why T1 and not T2: with footstep replanning the
 //   proposed strategy catches a push in the right swing up to 120 N on every held-out seed, crossing only from
-//   100 N and so shallowly that the shanks stay apart without the RMPs (sim_host/README.md, "After the push").
+//   100 N and so shallowly that the shanks stay apart without the RMPs (docs/experiments/push-recovery.md, "After the push").
 // The 0.4 s gait's Fig. 4(b) (pat-0.4s-gait.cfg, 125 N) is tested below as before.
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -2,7 +2,7 @@
 # (pat_locomotion_scenario), the placeholder stand (pat_stand_scenario), and the run's MCAP log (pat_run_log).
 # Every experiment and the pat-sim tool build on these.
 add_library(rmpwbc_pat_scenarios STATIC pat_stand_scenario.cpp pat_locomotion_scenario.cpp pat_run_log.cpp
-            pat_step_report.cpp pat_velocity_tracking.cpp walk_profile.cpp)
+            pat_step_report.cpp pat_velocity_tracking.cpp pat_walk_path.cpp walk_profile.cpp)
 add_library(rmpwbc::pat_scenarios ALIAS rmpwbc_pat_scenarios)
 target_link_libraries(rmpwbc_pat_scenarios PUBLIC rmpwbc::sim rmpwbc::sim_stand rmpwbc::sim_plot rmpwbc::pat_locomotion
                       rmpwbc::locomotion_config rmpwbc::log)

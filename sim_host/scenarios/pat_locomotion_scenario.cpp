@@ -13,6 +13,7 @@
 
 #include "firmware/control/locomotion_config_file.hpp"
 #include "sim_host/scenarios/pat_stepping_setup.hpp"
+#include "sim_host/scenarios/pat_walk_path.hpp"
 #include "sim_host/plot/svg_plot.hpp"
 
 namespace rmpwbc::sim {
@@ -507,6 +508,31 @@ void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const Locomotion
   top.panels.push_back(PlotPanel{"forward x [m]", {left, right, body}, {}});
   top.panel_height = 420;
   writeSvg(top, base + "_feet.svg");
+
+  // A walking run: its path from above on equal axes, with the heading and the footholds (pat_walk_path.hpp).
+  if (!o.walk_profile.empty()) {
+    std::vector<PathSample> path;
+    path.reserve(r.table.rowCount());
+    const std::size_t cyaw = r.table.column("yaw");
+    for (std::size_t i = 0; i < r.table.rowCount(); ++i) {
+      path.push_back({r.table.at(i, tc), r.table.at(i, bx), r.table.at(i, by), r.table.at(i, cyaw)});
+    }
+    // A crossing step in the robot's heading frame (the left foot landed right of the right foot as the robot
+    // faces): Touchdown::crossed compares world y, which a robot turned past 90 degrees gets backwards.
+    std::vector<PathFoothold> footholds;
+    std::size_t row = 0;
+    for (const Touchdown& td : r.touchdowns) {
+      while (row + 1 < r.table.rowCount() && r.table.at(row, tc) < td.time - 1e-9) ++row;
+      const double yaw = r.table.at(row, cyaw);
+      const double across = -std::sin(yaw) * (r.table.at(row, lx) - r.table.at(row, rx)) +
+                            std::cos(yaw) * (r.table.at(row, ly) - r.table.at(row, ry));
+      footholds.push_back({td.foot, td.time, td.x, td.y, across < 0.0});
+    }
+    char what[160];
+    std::snprintf(what, sizeof what, "Pat %s, seed %llu: path from above (true state; %zu footholds, %.0f s)",
+                  o.scenario.c_str(), static_cast<unsigned long long>(o.seed), footholds.size(), r.simulated_time);
+    writeWalkPathSvg(what, path, footholds, o.walk_profile, base + "_path.svg");
+  }
 }
 
 }  // namespace rmpwbc::sim

@@ -113,7 +113,8 @@ const std::vector<ColumnSpec>& locomotionColumns();
 LocomotionScenarioResult runLocomotionScenario(const LocomotionScenarioOptions& options);
 
 // Writes <folder>/<scenario>.csv, <scenario>_columns.csv (units), .json, .svg (time series) and <scenario>_feet.svg
-// (top view of the foot paths).
+// (top view of the foot paths); with a walk profile also <scenario>_velocity.{csv,svg} (commanded vs achieved
+// velocity per gait cycle) and <scenario>_path.svg (the base's path from above with heading ticks and footholds).
 void writeLocomotionOutputs(const LocomotionScenarioOptions& options, const LocomotionScenarioResult& result,
                             const std::string& folder);
 

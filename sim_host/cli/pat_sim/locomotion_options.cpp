@@ -78,8 +78,9 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
               static_cast<unsigned long long>(r.self_collisions), r.max_penetration, r.min_capsule_clearance);
   if (options.print_steps) printStepReport(r.steps, push ? lo.push_start - 0.3 : 0.0, stdout);
   if (!options.out.empty()) {
-    std::printf("  wrote %s/%s.{csv,json,svg}, %s_columns.csv, %s_feet.svg and steps.csv\n", options.out.c_str(),
-                lo.scenario.c_str(), lo.scenario.c_str(), lo.scenario.c_str());
+    std::printf("  wrote %s/%s.{csv,json,svg}, %s_columns.csv, %s_feet.svg%s and steps.csv\n", options.out.c_str(),
+                lo.scenario.c_str(), lo.scenario.c_str(), lo.scenario.c_str(),
+                lo.walk_profile.empty() ? "" : (", " + lo.scenario + "_velocity.{csv,svg}, " + lo.scenario + "_path.svg").c_str());
   }
   if (log) {
     std::printf("  wrote %s (%llu messages; open it in Foxglove or with pat-sim view)\n", options.log.c_str(),

@@ -4,6 +4,7 @@
 // rates and paired ratios equal a recount from the written per-trial table, and bad sweep descriptions are
 // rejected with an exception instead of running.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -22,6 +23,7 @@
 #include "firmware/gait/gait_scheduler.hpp"
 #include "sim_host/scenarios/pat_locomotion_scenario.hpp"
 #include "sim_host/experiments/push_recovery/push_sweep.hpp"
+#include "sim_host/experiments/push_recovery/push_sweep_branching.hpp"
 #include "sim_host/experiments/push_recovery/push_sweep_figures.hpp"
 #include "sim_host/experiments/push_recovery/push_sweep_outputs.hpp"
 
@@ -215,6 +217,71 @@ TEST_F(TinyPushSweep, SummaryEqualsARecountOfTheWrittenTable) {
   const std::string table = formatPushSweepTable(*plan_, summary);
   EXPECT_NE(table.find("eta_b|p"), std::string::npos) << table;
   EXPECT_NE(table.find("T2"), std::string::npos) << table;
+}
+
+// Walking pushes (pat-sim sweep --walk-vx): 0 is the stepping-in-place sweep, row for row (the same trials, the same
+// options: no walk command at all) and with the same plan text (so the same fingerprint and trials.csv header).
+TEST_F(TinyPushSweep, WalkVelocityZeroGivesTheSameRows) {
+  PushSweep zero = tinySweep();
+  zero.walk_vx = 0.0;
+  const PushSweepPlan plan = planPushSweep(zero);
+  EXPECT_EQ(describePushSweep(plan), describePushSweep(*plan_));
+  EXPECT_EQ(describePushSweep(plan).find("walk_vx"), std::string::npos);
+  for (const PushTrial& t : plan.trials) EXPECT_TRUE(pushTrialOptions(plan, t).walk_profile.empty());
+  const std::vector<PushTrialResult> rows = runPushSweep(plan, 1);
+  ASSERT_EQ(rows.size(), one_thread_->size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(pushSweepCsvRow(rows[i]), pushSweepCsvRow((*one_thread_)[i])) << "trial " << i;
+  }
+}
+
+// While walking at 0.2 m/s: every trial walks from the start (one command at 0 s, as pat-sim walk --vx 0.2), the
+// push comes at the same instant of the same gait, the robot has covered ground by then, and the plan (sweep-plan.txt,
+// its fingerprint) and sweep.json record the velocity.
+TEST(WalkingPushSweep, TrialsWalkForwardAndThePlanRecordsTheVelocity) {
+  PushSweep s = tinySweep();
+  s.forces = {20.0};
+  s.walk_vx = 0.2;
+  const PushSweepPlan plan = planPushSweep(s);
+  const PushSweepPlan still = planPushSweep(tinySweep());
+  EXPECT_EQ(plan.instant_times, still.instant_times);  // the instants are the gait's, whatever the velocity
+  EXPECT_NE(describePushSweep(plan).find("walk_vx = 0.2"), std::string::npos) << describePushSweep(plan);
+  EXPECT_NE(pushSweepFingerprint(plan), pushSweepFingerprint(still));
+  ASSERT_EQ(plan.trials.size(), 2u);
+  const LocomotionScenarioOptions o = pushTrialOptions(plan, plan.trials[1]);  // proposed, 20 N
+  ASSERT_EQ(o.walk_profile.size(), 1u);
+  EXPECT_EQ(o.walk_profile[0].time, 0.0);
+  EXPECT_EQ(o.walk_profile[0].vx, 0.2);
+  EXPECT_EQ(o.walk_profile[0].vy, 0.0);
+  EXPECT_EQ(o.walk_profile[0].yaw_rate, 0.0);
+  const LocomotionScenarioResult r = runLocomotionScenario(o);
+  EXPECT_TRUE(r.success()) << "a 20 N nudge while walking: fallen " << r.fallen << ", collisions "
+                           << r.self_collisions;
+  // Walking, not stepping in place: the CoM moved forward at roughly the command by the end of the window.
+  ASSERT_GE(r.touchdown_poses.size(), 4u);
+  const TouchdownPose& last = r.touchdown_poses.back();
+  EXPECT_GT(last.com.x(), 0.5 * 0.2 * (last.time - 2.0)) << "m at " << last.time << " s";
+  EXPECT_EQ(pushTrialResult(plan.trials[1], r).success, runPushTrial(plan, plan.trials[1]).success);
+  // The outputs say it.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("rmpwbc_walking_sweep_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const std::vector<PushTrialResult> results = runPushSweep(plan, 1);
+  writePushSweepOutputs(plan, results, summarizePushSweep(plan, results), PushSweepRunInfo{}, dir.string());
+  std::ifstream json(dir / "sweep.json");
+  std::stringstream text;
+  text << json.rdbuf();
+  EXPECT_NE(text.str().find("\"walk_vx_mps\": 0.2"), std::string::npos) << text.str();
+  std::ifstream md(dir / "sweep_vs_paper.md");
+  std::string first;
+  std::getline(md, first);
+  EXPECT_NE(first.find("walking forward at 0.2 m/s"), std::string::npos) << first;
+  std::filesystem::remove_all(dir);
+  // Out-of-range velocities are refused.
+  s.walk_vx = std::nan("");
+  EXPECT_THROW(planPushSweep(s), std::invalid_argument);
+  s.walk_vx = 11.0;
+  EXPECT_THROW(planPushSweep(s), std::invalid_argument);
 }
 
 // The summary on made-up outcomes where every ratio differs: independent of what the controller does.

@@ -254,6 +254,26 @@ TEST(BranchedSweep, AWorkerJoiningAGroupGivesTheSameRowsOnce) {
   EXPECT_EQ(rows(branched), rows(unbranched));
 }
 
+// Walking pushes (--walk-vx): branched from a walking lead-in, a trial is the trial walked from the start, and the
+// plan written next to the trials (sweep-plan.txt) brings the velocity back (resume, merge).
+TEST(BranchedSweep, WalkingTrialsEqualUnbranchedAndThePlanKeepsTheVelocity) {
+  PushSweep s = smallSweep();
+  s.instants = {PushInstant::kT2};
+  s.walk_vx = 0.2;
+  const PushSweepPlan plan = planPushSweep(s);
+  const std::vector<PushTrialResult> unbranched = runPushSweep(plan, 2);
+  const fs::path folder = scratch("walking");
+  BranchedSweepOptions o;
+  o.jobs = 2;
+  o.folder = folder.string();
+  const std::vector<PushTrialResult> branched = complete(runBranchedPushSweep(plan, o));
+  EXPECT_EQ(rows(branched), rows(unbranched));
+  const PushSweepPlan read = readPushSweepPlan(folder.string());
+  EXPECT_EQ(read.sweep.walk_vx, 0.2);
+  EXPECT_EQ(pushSweepFingerprint(read), pushSweepFingerprint(plan));
+  fs::remove_all(folder);
+}
+
 TEST(BranchWorkQueue, StartsGroupsInOrderThenJoinsTheOneWithMostTrialsLeft) {
   BranchWorkQueue q({5, 2, 4});
   EXPECT_EQ(q.nextGroup(), 0u);

@@ -66,6 +66,9 @@ int runSweep(SweepCommandOptions& options) {
                                        std::to_string(sweep.first_seed + static_cast<std::uint64_t>(sweep.seeds) - 1))
                                           .c_str(),
               threads, threads == 1 ? "" : "s");
+  if (sweep.walk_vx != 0.0) {
+    std::printf("  walking forward at %.3f m/s from the start (commanded with the step command)\n", sweep.walk_vx);
+  }
   std::printf("  push %.3f s, failure within %.1f s after it; instants (gait period %.3f s):", sweep.push_duration,
               sweep.evaluation_window, plan.gait.period);
   for (PushInstant instant : sweep.instants) {
@@ -117,6 +120,11 @@ Command addSweepCommand(CLI::App& root) {
                   "controller configuration (default: the source tree's sim_host/config/pat.cfg)")
       ->type_name("FILE");
   app->add_flag("--true-state", o->sweep.true_state, "feed the controller the simulator's true state");
+  addReal(*app, "--walk-vx", o->sweep.walk_vx,
+          "walking pushes: walk forward at this velocity in m/s (pat-sim walk --vx, from the start, clamped to the "
+          "configuration's [walk] limits) through the lead-in, the push and the window; the instants are the same "
+          "phases of the gait (default 0: stepping in place, the paper's protocol)",
+          -10.0, 10.0);
   app->add_option("--shard", o->shard, "run one N-th of the lead-in groups: shard i of N, i = 0..N-1 (groups g with g % N == i); merge the shards "
                  "with pat-sim sweep-merge")
       ->type_name("i/N");

@@ -176,6 +176,7 @@ void validatePushSweep(const PushSweep& s) {
   if (!(s.push_duration > 0.0) || s.push_duration > 1.0) bad("push duration must lie in (0, 1] s");
   if (!(s.evaluation_window > 0.0) || s.evaluation_window > 60.0) bad("evaluation window must lie in (0, 60] s");
   if (!(s.cycle_after >= 0.0) || s.cycle_after > 600.0) bad("cycle_after must lie in [0, 600] s");
+  if (!std::isfinite(s.walk_vx) || std::abs(s.walk_vx) > 10.0) bad("walk velocity must lie in [-10, 10] m/s");
   if (pushSweepTrialCount(s) > kMaxPushSweepTrials) {
     bad("the sweep has " + std::to_string(pushSweepTrialCount(s)) + " trials, more than " +
         std::to_string(kMaxPushSweepTrials));
@@ -308,6 +309,9 @@ LocomotionScenarioOptions pushTrialOptions(const PushSweepPlan& plan, const Push
   o.push_start = trial.push_time;
   o.push_duration = plan.sweep.push_duration;
   o.strategy = trial.strategy;
+  // Walking pushes: one command from the start (given with the step command); none when stepping in place, so
+  // that those trials are exactly the ones without the option.
+  if (plan.sweep.walk_vx != 0.0) o.walk_profile = {WalkSetpoint{0.0, plan.sweep.walk_vx, 0.0, 0.0}};
   o.record_table = false;  // a trial's result is its summary row
   o.time_after_fall = 0.0;  // the fall decides the trial
   return o;

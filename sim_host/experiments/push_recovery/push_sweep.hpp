@@ -56,6 +56,12 @@ struct PushSweep {
   // so sweep.cfg, has them.
   std::vector<config::ValueOverride> overrides;
   bool true_state = false;         // feed the controller the simulator's state instead of the estimate
+  // Walking pushes (pat-sim sweep --walk-vx): the robot walks forward at this body-frame velocity (m/s, a
+  // pat-sim walk --vx command given with the step command at the start, ramped by the controller's [walk] shaping
+  // and clamped to its limits) through the lead-in, the push and the evaluation window. The instants are the same
+  // phases of the same gait (the gait's timing does not change with the velocity). 0: stepping in place, exactly
+  // the trials without the option.
+  double walk_vx = 0.0;
 };
 
 // Throws std::invalid_argument naming the offending field (empty lists, duplicates, forces outside [0, 10 kN],

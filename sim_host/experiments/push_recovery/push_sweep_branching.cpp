@@ -308,6 +308,8 @@ std::string describePushSweep(const PushSweepPlan& plan) {
   o += "evaluation_window = " + exact(s.evaluation_window) + "\n";
   o += "cycle_after = " + exact(s.cycle_after) + "\n";
   o += "true_state = " + std::string(s.true_state ? "1" : "0") + "\n";
+  // Like first_seed: only when walking, so a stepping-in-place sweep keeps its plan and fingerprint.
+  if (s.walk_vx != 0.0) o += "walk_vx = " + exact(s.walk_vx) + "\n";
   o += "config_fnv1a = " + hex(fnv1a(plan.config_text)) + "\n";
   return o;
 }
@@ -512,6 +514,7 @@ PushSweepPlan readPushSweepPlan(const std::string& folder, PushSweepShard* shard
     s.evaluation_window = number("evaluation_window");
     s.cycle_after = number("cycle_after");
     s.true_state = get("true_state") == "1";
+    if (text.find("\nwalk_vx = ") != std::string::npos) s.walk_vx = number("walk_vx");
     s.config_path = (fs::path(folder) / kConfigFile).string();
     PushSweepPlan plan = planPushSweep(s);
     if (describePushSweep(plan) + "shard = " + get("shard") + "\n" != text) {

@@ -157,6 +157,10 @@ void writePushSweepJson(const PushSweepPlan& plan, const PushSweepSummary& summa
     << "    \"cycle_after_s\": " << jsonNumber(sweep.cycle_after) << ",\n"
     << "    \"gait_period_s\": " << jsonNumber(plan.gait.period) << ",\n"
     << "    \"state\": " << jsonString(sweep.true_state ? "true" : "estimated") << ",\n"
+    // Walking pushes only: a stepping-in-place sweep's file stays as it was.
+    << (sweep.walk_vx != 0.0 ? "    \"walk_vx_mps\": " + jsonNumber(sweep.walk_vx) +
+                                   ",\n    \"motion\": \"walking forward at walk_vx_mps (body frame) from the start\",\n"
+                             : std::string())
     << "    \"failure\": \"base below 0.25 m, a leg collision or a safety stop before the window ends\"\n"
     << "  },\n"
     << "  \"trials\": " << plan.trials.size() << ",\n"
@@ -228,6 +232,10 @@ void writePushSweepOutputs(const PushSweepPlan& plan, const std::vector<PushTria
   }
   {
     std::ofstream text((base / "sweep_vs_paper.md").string());
+    if (plan.sweep.walk_vx != 0.0) {
+      text << "Pushes while walking forward at " << number(plan.sweep.walk_vx)
+           << " m/s (pat-sim sweep --walk-vx; the paper's pushes are while stepping in place).\n\n";
+    }
     text << formatPaperComparison(plan, summary) << "\n```\n"
          << formatMatchedDifficulty(matchedDifficulty(plan, results)) << "```\n";
     if (!text) throw std::runtime_error("cannot write " + (base / "sweep_vs_paper.md").string());

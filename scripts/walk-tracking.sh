@@ -12,7 +12,9 @@
 # usage: scripts/walk-tracking.sh [--pat-sim BIN] [--config FILE] [--seeds "1 2 3 4 5"] [--duration 60]
 #                                 [--jobs 2] [--out DIR] [--motions "forward backward ..."] [--vy V]
 #   --vy V      sideways runs (and the course's sideways legs) at V instead of max_vy: finding the limit
-#   --motions   a subset of: forward backward left right turn-left turn-right course
+#   --motions   a subset of: forward backward left right turn-left turn-right course in-place
+#               (in-place: a zero walk command, stepping in place measured the same way; a reference row, not a
+#               criterion: the issue asks nothing of it)
 #   --table-only  print the table of <out>/runs.csv again without running
 # Prints the table (and writes <out>/runs.csv, one row per run, and <out>/table.txt). Exit 0 when every motion met
 # the criteria, 1 otherwise, 2 on bad usage.
@@ -24,7 +26,7 @@ seeds="1 2 3 4 5"
 duration=60
 jobs=2
 out=
-motions="forward backward left right turn-left turn-right course"
+motions="forward backward left right turn-left turn-right course in-place"
 vy_override=
 table_only=
 while [ $# -gt 0 ]; do
@@ -85,6 +87,7 @@ args_of() {
     turn-left) echo "--yaw-rate $wz" ;;
     turn-right) echo "--yaw-rate -$wz" ;;
     course) echo "--profile $out/course.csv" ;;
+    in-place) echo "--vx 0" ;;
     *) echo "walk-tracking.sh: unknown motion '$1'" >&2; return 1 ;;
   esac
 }
@@ -104,12 +107,19 @@ run_one() {
       }
       gsub(/[(),]/, "", linmax); gsub(/[(),]/, "", yawmax)
     }
+    /per axis of the heading frame/ {
+      for (i = 1; i <= NF; ++i) {
+        if ($i == "forward") { fwd = $(i + 3); fwdmean = $(i + 6) }
+        if ($i == "lateral") { lat = $(i + 2); latmean = $(i + 5) }
+      }
+      gsub(/[(),]/, "", fwdmean); gsub(/[(),]/, "", latmean)
+    }
     /fell \(base below/ { fell = 1 }
     /safety stop at/ { stop = 1 }
     /leg self-collisions/ { collisions = $3 }
     END {
-      printf "%s,%s,%s,%s,%s,%s,%s,%s,%d,%d,%s\n", motion, seed, status, cycles, lin, linmax, yaw, yawmax,
-             fell, stop, collisions
+      printf "%s,%s,%s,%s,%s,%s,%s,%s,%d,%d,%s,%s,%s,%s,%s\n", motion, seed, status, cycles, lin, linmax, yaw, yawmax,
+             fell, stop, collisions, fwd, fwdmean, lat, latmean
     }' "$log"
 }
 export -f run_one args_of
@@ -123,7 +133,7 @@ if [ -z "$table_only" ]; then
   done
 } | xargs -P "$jobs" -n 2 bash -c 'run_one "$0" "$1"' >"$out/runs.unsorted"
 {
-  echo "motion,seed,status,cycles,velocity_rms_mps,velocity_max_mps,yaw_rate_rms_radps,yaw_rate_max_radps,fell,safety_stop,self_collisions"
+  echo "motion,seed,status,cycles,velocity_rms_mps,velocity_max_mps,yaw_rate_rms_radps,yaw_rate_max_radps,fell,safety_stop,self_collisions,forward_rms_mps,forward_mean_mps,lateral_rms_mps,lateral_mean_mps"
   # In the order of the motions given, seeds ascending.
   for m in $motions; do grep "^$m," "$out/runs.unsorted" | sort -t, -k2,2n; done
 } >"$out/runs.csv"
@@ -150,24 +160,28 @@ awk -F, -v cfg="$config" -v dur="$duration" -v seeds="$seeds" -v wall="$wall" \
     falls[m] += $9; stops[m] += $10; coll[m] += $11
     if ($5 + 0 > 0.05) over_lin[m]++
     if ($7 + 0 > 0.1) over_yaw[m]++
+    if ($12 + 0 > worst_fwd[m]) worst_fwd[m] = $12 + 0
+    if ($14 + 0 > worst_lat[m]) worst_lat[m] = $14 + 0
   }
   END {
     printf "pat-sim walk, %s s per run, seeds %s, %s, estimated state, MIT-CAN path (%d s wall)\n", dur, seeds, cfg, wall
     printf "commands: forward %s m/s, backward %s m/s, sideways +-%s m/s, turning +-%s rad/s; course: every 5 s\n", fwd, back, vy, wz
     printf "error per gait cycle, from 2 s after each command; RMS: worst run (pooled over the runs)\n"
-    printf "%-11s %5s %6s %17s %9s %17s %9s %6s %6s %10s %s\n", "motion", "runs", "cycles", "vel RMS [m/s]",
-           "vel max", "yaw RMS [rad/s]", "yaw max", "falls", "stops", "collisions", "verdict"
+    printf "(fwd, lat: RMS of the forward and lateral parts of the linear error, worst run, heading frame)\n"
+    printf "%-11s %5s %6s %17s %9s %6s %6s %17s %9s %6s %6s %10s %s\n", "motion", "runs", "cycles", "vel RMS [m/s]",
+           "vel max", "fwd", "lat", "yaw RMS [rad/s]", "yaw max", "falls", "stops", "collisions", "verdict"
     bad_all = 0
     for (i = 1; i <= k; ++i) {
       m = order[i]
       ok = falls[m] == 0 && stops[m] == 0 && coll[m] == 0 && over_lin[m] == 0 && over_yaw[m] == 0 && missing[m] == 0
-      if (!ok) bad_all = 1
-      printf "%-11s %5d %6d %7.3f (%7.3f) %9.3f %7.3f (%7.3f) %9.3f %6d %6d %10d %s\n", m, n[m], cycles[m],
-             worst_lin[m], (cycles[m] > 0 ? sqrt(sum_lin[m] / cycles[m]) : 0), max_lin[m], worst_yaw[m],
+      if (!ok && m != "in-place") bad_all = 1
+      printf "%-11s %5d %6d %7.3f (%7.3f) %9.3f %6.3f %6.3f %7.3f (%7.3f) %9.3f %6d %6d %10d %s\n", m, n[m], cycles[m],
+             worst_lin[m], (cycles[m] > 0 ? sqrt(sum_lin[m] / cycles[m]) : 0), max_lin[m], worst_fwd[m], worst_lat[m],
+             worst_yaw[m],
              (cycles[m] > 0 ? sqrt(sum_yaw[m] / cycles[m]) : 0), max_yaw[m], falls[m], stops[m], coll[m],
-             (ok ? "pass" : "FAIL")
+             (m == "in-place" ? (ok ? "pass (reference)" : "fails (reference)") : (ok ? "pass" : "FAIL"))
     }
-    printf "criteria: no fall, no safety stop, no leg collision, RMS <= 0.05 m/s and <= 0.1 rad/s in every run: %s\n",
+    printf "criteria: no fall, no safety stop, no leg collision, RMS <= 0.05 m/s and <= 0.1 rad/s in every run (in-place not counted): %s\n",
            (bad_all ? "NOT MET" : "met")
     exit bad_all
   }' "$out/runs.csv" | tee "$out/table.txt"

@@ -426,6 +426,10 @@ void writeLocomotionOutputs(const LocomotionScenarioOptions& o, const Locomotion
     j.set("yaw_rate_error_rms_radps", r.tracking.yaw_rate_rms);
     j.set("velocity_error_max_mps", r.tracking.max_linear_error);
     j.set("yaw_rate_error_max_radps", r.tracking.max_yaw_rate_error);
+    j.set("forward_error_rms_mps", r.tracking.forward_rms);
+    j.set("forward_error_mean_mps", r.tracking.forward_mean);
+    j.set("lateral_error_rms_mps", r.tracking.lateral_rms);
+    j.set("lateral_error_mean_mps", r.tracking.lateral_mean);
   }
   j.set("success", r.success());
   j.set("fallen", r.fallen);

@@ -35,6 +35,11 @@ VelocityTracking measureVelocityTracking(const std::vector<TouchdownPose>& touch
       const double linear = (c.achieved.head<2>() - c.commanded.head<2>()).norm();
       const double yaw = std::abs(c.achieved.z() - c.commanded.z());
       linear_sum += linear * linear;
+      const Eigen::Vector2d miss = c.achieved.head<2>() - c.commanded.head<2>();
+      out.forward_rms += miss.x() * miss.x();
+      out.lateral_rms += miss.y() * miss.y();
+      out.forward_mean += miss.x();
+      out.lateral_mean += miss.y();
       yaw_sum += yaw * yaw;
       out.max_linear_error = std::max(out.max_linear_error, linear);
       out.max_yaw_rate_error = std::max(out.max_yaw_rate_error, yaw);
@@ -45,6 +50,10 @@ VelocityTracking measureVelocityTracking(const std::vector<TouchdownPose>& touch
   if (out.counted > 0) {
     out.linear_rms = std::sqrt(linear_sum / out.counted);
     out.yaw_rate_rms = std::sqrt(yaw_sum / out.counted);
+    out.forward_rms = std::sqrt(out.forward_rms / out.counted);
+    out.lateral_rms = std::sqrt(out.lateral_rms / out.counted);
+    out.forward_mean /= out.counted;
+    out.lateral_mean /= out.counted;
   }
   return out;
 }

@@ -33,6 +33,10 @@ struct VelocityTracking {
   double yaw_rate_rms = 0.0;  // rad/s
   double max_linear_error = 0.0;
   double max_yaw_rate_error = 0.0;
+  // The linear error split along the heading frame's axes (counted cycles): which way the robot misses. RMS and
+  // mean (achieved - commanded), m/s.
+  double forward_rms = 0.0, forward_mean = 0.0;
+  double lateral_rms = 0.0, lateral_mean = 0.0;
 };
 
 // `touchdowns` in time order (alternating feet); `walk_start` is when walking could begin (the first lift-off).

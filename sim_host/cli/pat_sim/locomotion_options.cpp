@@ -66,6 +66,9 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
                 "yaw rate %.3f rad/s (max %.3f)\n",
                 r.tracking.counted, r.tracking.linear_rms, r.tracking.max_linear_error, r.tracking.yaw_rate_rms,
                 r.tracking.max_yaw_rate_error);
+    std::printf("  per axis of the heading frame: forward error RMS %.3f m/s (mean %+.3f), lateral RMS %.3f m/s "
+                "(mean %+.3f)\n",
+                r.tracking.forward_rms, r.tracking.forward_mean, r.tracking.lateral_rms, r.tracking.lateral_mean);
   }
   std::printf("  touchdowns %zu (crossing steps %d), max touchdown error %.3f m\n", r.touchdowns.size(),
               r.crossing_steps, r.max_touchdown_error);

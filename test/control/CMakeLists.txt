@@ -26,6 +26,12 @@ if(RMPWBC_VALGRIND AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT RMPWBC_SANITI
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_tick_instructions.sh $<TARGET_FILE:tick_instruction_profile>
                    ${CMAKE_CURRENT_BINARY_DIR}/tick_instructions 8800000 350000 2.0)
   set_tests_properties(TickInstructionBudget PROPERTIES LABELS "control;timing" TIMEOUT 600)
+  # The same budgets while walking and turning (issue 26): forward, sideways and yaw rate at once from the first
+  # step, 3.5 s (about 2 s of walking after the weight shift).
+  add_test(NAME TickInstructionBudgetWalking
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_tick_instructions.sh $<TARGET_FILE:tick_instruction_profile>
+                   ${CMAKE_CURRENT_BINARY_DIR}/tick_instructions_walking 8800000 350000 3.5 0.15 0.08 0.4)
+  set_tests_properties(TickInstructionBudgetWalking PROPERTIES LABELS "control;timing" TIMEOUT 600)
 else()
   message(STATUS "TickInstructionBudget not registered (needs valgrind and a portable Release build)")
 endif()

@@ -3,18 +3,21 @@
 # executes the same instructions on every run, on any machine). Runs tick_instruction_profile under callgrind,
 # one count per tick, prints count / median / max per kind of tick, and fails when a tick exceeds its budget.
 #
-# usage: check_tick_instructions.sh <profile binary> <work dir> <budget: any tick> <budget: plain tick> [duration_s]
+# usage: check_tick_instructions.sh <profile binary> <work dir> <budget: any tick> <budget: plain tick> [duration_s
+#        [vx vy yaw_rate]]   (a velocity: Pat walks and turns with that command from the first step)
 set -euo pipefail
 if [ $# -lt 4 ]; then
   echo "usage: $0 <profile binary> <work dir> <max instructions, any tick> <max instructions, plain tick> [duration_s]" >&2
   exit 2
 fi
 profile=$1 dir=$2 budget_any=$3 budget_plain=$4 duration=${5:-1.0}
+shift $(($# < 5 ? $# : 5))
+walk=("$@")  # empty, or vx vy yaw_rate
 command -v valgrind >/dev/null || { echo "valgrind not found" >&2; exit 2; }
 rm -rf "$dir"
 mkdir -p "$dir"
 valgrind --tool=callgrind --collect-atstart=no --dump-line=no --dump-instr=no \
-  --callgrind-out-file="$dir/cg.out" "$profile" "$duration" >"$dir/profile.log" 2>"$dir/valgrind.log" || {
+  --callgrind-out-file="$dir/cg.out" "$profile" "$duration" "${walk[@]}" >"$dir/profile.log" 2>"$dir/valgrind.log" || {
   echo "the profiled run failed:" >&2
   cat "$dir/profile.log" "$dir/valgrind.log" >&2
   exit 1

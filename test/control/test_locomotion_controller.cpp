@@ -179,4 +179,38 @@ TEST(LocomotionClosedLoop, TickAllocatesNothing) {
   EXPECT_EQ(counting.allocations, 0u);
 }
 
+// The same while walking and turning (issue 26): a walk command with forward, sideways and yaw-rate parts from the
+// first step on, through the shaper's ramp, the moving and turning reference, the turned stepping regions and the
+// lift-off targets ahead. Pat must really walk and turn, or this would be the stepping test again.
+TEST(LocomotionClosedLoop, TickAllocatesNothingWhileWalkingAndTurning) {
+  if (!rmpwbc::test::allocationCountingAvailable()) GTEST_SKIP() << "allocation counting unavailable (sanitizers)";
+  auto sim = rmpwbc::sim::makePatSimulation(rmpwbc::sim::standingConfiguration({}));
+  auto controller = std::make_unique<PatController>();
+  ASSERT_EQ(controller->setConfig(tunedConfig()), nullptr);
+  CountingController counting{controller.get()};
+  bool commanded = false;
+  std::int64_t planned = 0;
+  std::int64_t solved = 0;
+  bool stopped = false;
+  sim->run(counting, static_cast<std::int64_t>(4.0 / 0.002), [&](const auto& s, const auto&) {
+    if (!commanded && s.time() > 0.1) {
+      controller->command({rmpwbc::gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+      controller->command({rmpwbc::gait::CommandType::kWalk, Eigen::Vector2d(0.15, 0.08), 0.4});
+      commanded = true;
+    }
+    planned += controller->status().footstep_planned ? 1 : 0;
+    solved += controller->status().mpc_solved ? 1 : 0;
+    stopped = stopped || controller->status().safety != rmpwbc::safety::SafetyState::kRunning;
+    return true;
+  });
+  EXPECT_FALSE(stopped) << rmpwbc::safety::toString(controller->status().fault);
+  EXPECT_GT(sim->q()[2], 0.3) << "m: fell";
+  // About 2.5 s of walking after the 1 s weight shift: at least a third of the commanded way and turn.
+  EXPECT_GT(sim->q()[0], 0.1) << "m forward";
+  EXPECT_GT(rmpwbc::sim::trueYaw(*sim), 0.3) << "rad turned";
+  EXPECT_GT(planned, 0) << "no TVR plan was exercised";
+  EXPECT_GT(solved, 0) << "no MPC solve was exercised";
+  EXPECT_EQ(counting.allocations, 0u);
+}
+
 }  // namespace

@@ -5,9 +5,12 @@
 //   "tick=<k> kind=<plain|mpc|tvr|mpc+tvr>"
 // closes that tick's count (mpc: the MPC solved this tick; tvr: the footstep planner ran).
 //
-// usage: tick_instruction_profile [duration_s]   (default 1.0; outside valgrind it runs without counting)
+// usage: tick_instruction_profile [duration_s [vx vy yaw_rate]]
+//   (default 1.0 s of stepping in place; with a velocity, the walk command - m/s, m/s, rad/s, body frame - is given
+//   with the step command and Pat walks and turns from the first step on; outside valgrind it runs without counting)
 #include <valgrind/callgrind.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -50,6 +53,23 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  bool walk = false;
+  double velocity[3] = {0.0, 0.0, 0.0};
+  if (argc == 5) {
+    walk = true;
+    for (int i = 0; i < 3; ++i) {
+      char* end = nullptr;
+      velocity[i] = std::strtod(argv[2 + i], &end);
+      if (end == argv[2 + i] || *end != '\0' || !(std::abs(velocity[i]) <= 2.0)) {
+        std::fprintf(stderr, "tick_instruction_profile: velocity must be three numbers in [-2, 2], got '%s'\n",
+                     argv[2 + i]);
+        return 2;
+      }
+    }
+  } else if (argc > 2) {
+    std::fprintf(stderr, "usage: tick_instruction_profile [duration_s [vx vy yaw_rate]]\n");
+    return 2;
+  }
   if (RUNNING_ON_VALGRIND == 0) std::fprintf(stderr, "tick_instruction_profile: not under valgrind, nothing counted\n");
   const auto config = rmpwbc::control::loadLocomotionConfig(RMPWBC_SOURCE_DIR "/sim_host/config/pat.cfg");
   auto sim = rmpwbc::sim::makePatSimulation(rmpwbc::sim::standingConfiguration({}));
@@ -64,11 +84,19 @@ int main(int argc, char** argv) {
   sim->run(counted, ticks, [&](const auto& s, const auto&) {
     if (!commanded && s.time() > 0.1) {
       controller->command({rmpwbc::gait::CommandType::kStepInPlace, Eigen::Vector2d::Zero()});
+      if (walk) {
+        controller->command({rmpwbc::gait::CommandType::kWalk, Eigen::Vector2d(velocity[0], velocity[1]), velocity[2]});
+      }
       commanded = true;
     }
     return true;
   });
   const bool up = sim->q()[2] > 0.3 && controller->status().safety == rmpwbc::safety::SafetyState::kRunning;
-  std::printf("ticks %lld, robot %s\n", counted.ticks, up ? "stepping" : "DOWN OR STOPPED");
+  if (walk) {
+    // Say how far it went: a walking profile that stood still would measure the stepping tick again.
+    std::printf("walk command vx %.3f vy %.3f yaw rate %.3f: base at x %.3f y %.3f m, yaw %.3f rad\n", velocity[0],
+                velocity[1], velocity[2], sim->q()[0], sim->q()[1], rmpwbc::sim::trueYaw(*sim));
+  }
+  std::printf("ticks %lld, robot %s\n", counted.ticks, up ? (walk ? "walking" : "stepping") : "DOWN OR STOPPED");
   return up ? 0 : 1;
 }

@@ -137,7 +137,10 @@ std::string renderWalkPathSvg(const std::string& title, const std::vector<PathSa
       while (k + 1 < samples.size() && samples[k].time < w.time) ++k;
       if (samples.empty()) break;
       const PathSample& s = samples[k];
-      const double px = sx(s.x) + 7;
+      // A label that would run past the frame's right edge goes to the left of its mark.
+      const std::string text = commandLabel(w);
+      const bool flip = sx(s.x) + 7 + 5.5 * static_cast<double>(text.size()) > left + pw;
+      const double px = flip ? sx(s.x) - 7 : sx(s.x) + 7;
       double py = sy(s.y) - 6;
       for (bool moved = true; moved;) {
         moved = false;
@@ -151,7 +154,8 @@ std::string renderWalkPathSvg(const std::string& title, const std::vector<PathSa
       labels.emplace_back(px, py);
       o << "<circle cx=\"" << num(sx(s.x)) << "\" cy=\"" << num(sy(s.y))
         << "\" r=\"4.5\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"2\"/>\n<text x=\"" << num(px)
-        << "\" y=\"" << num(py) << "\" fill=\"#ff7f0e\" font-size=\"10\">" << escape(commandLabel(w))
+        << "\" y=\"" << num(py) << "\"" << (flip ? " text-anchor=\"end\"" : "")
+        << " fill=\"#ff7f0e\" font-size=\"10\">" << escape(text)
         << "</text>\n";
     }
   }

@@ -667,7 +667,7 @@ case $scenario in
 SCRIPT
     walk_run 7
     for line in "walk 0.2 0 0 -> applied vx 0.18 vy 0.00 wz 0.00" \
-                "walk 0.8 0.1 -0.9 -> applied vx 0.20 vy 0.08 wz -0.50 (vx clamped from 0.8; wz clamped from -0.9)" \
+                "walk 0.8 0.1 -0.9 -> applied vx 0.25 vy 0.08 wz -0.50 (vx clamped from 0.8; wz clamped from -0.9)" \
                 "walk 0 0 0.4 --for 1 -> applied vx 0.00 vy 0.00 wz 0.35" \
                 "walk 0 -0.1 0.01 -> applied vx 0.00 vy -0.08 wz 0.00 (wz inside the deadband: 0.01)" \
                 "step -> accepted" "walk 0 0 0 -> applied vx 0.00 vy 0.00 wz 0.00"; do
@@ -713,9 +713,9 @@ SCRIPT
     t1=$(teleop_tick "dead-man pressed: the pad commands the velocity"); near_time "$t1" 0.6 1
     [ "$(at cmd_source $(( t1 - 1 )))" = none ] && approx "$(at cmd_vx $(( t1 - 1 )))" 0 0 ||
       fail "the stick moved the robot before the dead-man (tick $(( t1 - 1 )))"
-    # The mapping: ABS_Y -16384 of -32768..32767 (flat 128): (16383.5 - 128) / (32767.5 - 128) of (0.2 + 0.02) m/s
+    # The mapping: ABS_Y -16384 of -32768..32767 (flat 128): (16383.5 - 128) / (32767.5 - 128) of (0.25 + 0.02) m/s
     # (pat.cfg: walk.max_vx_forward + walk.deadband_linear).
-    want=$(awk 'BEGIN { printf "%.6f", (16383.5 - 128) / (32767.5 - 128) * 0.22 }')
+    want=$(awk 'BEGIN { printf "%.6f", (16383.5 - 128) / (32767.5 - 128) * 0.27 }')
     got=$(at cmd_vx "$t1")
     approx "$got" "$want" 1e-6 || fail "pad vx $got (expected $want)"
     [ "$(at cmd_source "$t1")" = gamepad ] && [ "$(at pad_state "$t1")" = commanding ] || fail "tick $t1: not the pad's"

@@ -7,7 +7,7 @@
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
 #            mocap-nan | config-errors | mcap-log | mcap-log-full-disk | all-motors-silent | motor-error-code | bus-off | can-closed |
 #            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun | bus-off-retry |
-#            can-closed-sigterm | joint-velocity-implausible | walk-commands | gamepad-course | gamepad-release |
+#            can-closed-sigterm | joint-velocity-implausible | walk-commands | walk-course | gamepad-course | gamepad-release |
 #            gamepad-unplug | gamepad-silent | gamepad-garbage | gamepad-loss-damp
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
@@ -153,9 +153,36 @@ walk_run() {  # $1: duration; the remaining arguments go to pat-sim hil
       same_trajectory "$work/inproc/step.csv" "$work/hil/hil.csv" || fail "the HIL trajectory differs from the in-process run"
       check "true state bit-identical to the in-process pat-sim step run (the controller does not take the command yet)"
     fi
+  elif ! grep -q " pad " "$work/script.txt" && grep -q "STEP -> STOP (operator: stop)" "$work/fw.out"; then
+    # The controller takes the command: the same commands as a `pat-sim walk --profile` course. A scripted action at
+    # t s after STEP reaches the controller on STEP tick + t / 0.002 + 1, as a course's setpoint at t reaches it in
+    # process (given after the tick that ends at t, taken on the next): each setpoint half a tick early, so that the
+    # time comparison cannot fall on the other side of the tick. `walk ... --for S` ends with a zero setpoint one tick
+    # after the S: the controller's shaper targets zero on the first tick past valid_until (the tick it took the
+    # command + S). `step` is a zero command.
+    walk_profile "$work/script.txt" > "$work/profile.csv"
+    "$sim" walk --duration "$duration" --profile "$work/profile.csv" --out "$work/inproc-walk" > "$work/inproc-walk.out" 2>&1
+    same_trajectory "$work/inproc-walk/walk.csv" "$work/hil/hil.csv" || fail "the HIL trajectory differs from the in-process pat-sim walk run ($work/profile.csv)"
+    check "true state bit-identical to the in-process pat-sim walk --profile run of the same commands"
+    # Not vacuous: the commands moved the robot (stepping in place stays within a few cm of its start).
+    moved=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
+                     NR == 2 { x0 = $c["q_px"]; y0 = $c["q_py"] }
+                     { d = sqrt(($c["q_px"] - x0) ^ 2 + ($c["q_py"] - y0) ^ 2); if (d > m) m = d }
+                     END { printf "%.3f", m }' "$work/inproc-walk/walk.csv")
+    awk -v m="$moved" 'BEGIN { exit !(m > 0.15) }' || fail "the walking commands moved the base only $moved m"
+    check "the commands walked the robot up to $moved m from its start"
   else
-    echo "note: the controller takes the walking command: the trajectory check against pat-sim walk is not connected yet"
+    echo "note: the controller takes the walking command; no in-process pat-sim walk comparison for a pad's script"
   fi
+}
+# The pat-ctl lines of an operator script as a pat-sim walk course (walk_run).
+walk_profile() {  # $1: script
+  awk 'BEGIN { print "time_s,vx_mps,vy_mps,yaw_rate_radps"; print "0,0,0,0" }
+       $2 != "ctl" { next }
+       { t = $1 - 0.001 }
+       $3 == "step" { printf "%.4f,0,0,0\n", t; next }
+       $3 == "walk" { printf "%.4f,%s,%s,%s\n", t, $4, $5, $6;
+                      if ($7 == "--for") printf "%.4f,0,0,0\n", $1 + $8 + 0.001 }' "$1"
 }
 # The common start of the pad scenarios: the stick half forward without the dead-man (nothing), then the dead-man.
 pad_preamble() {
@@ -691,6 +718,31 @@ SCRIPT
     s5=$(teleop_tick "pat-ctl step: walking command dropped"); near_time "$s5" 5.0 1
     [ "$(at cmd_source "$s5")" = none ] && approx "$(at cmd_vy "$s5")" 0 0 || fail "pat-ctl step did not zero the command"
     check "tick $s5: pat-ctl step: back to stepping in place (command zero)"
+    ;;
+  walk-course)
+    # Issue 26's course from pat-ctl walk, every 5 s a new command at the shipped limits (forward, left, backward,
+    # right, turning left and right in place, then stepping in place): the firmware's trajectory must be the in-process
+    # pat-sim walk --profile run's, bit for bit (walk_run), and every command must reach the controller on its tick.
+    make_configs 500 "$src/sim_host/config/pat.cfg"
+    cat > "$work/script.txt" <<'SCRIPT'
+0.5 ctl walk 0.25 0 0
+5.5 ctl walk 0 0.15 0
+10.5 ctl walk -0.25 0 0
+15.5 ctl walk 0 -0.15 0
+20.5 ctl walk 0 0 0.5
+25.5 ctl walk 0 0 -0.5
+30.5 ctl walk 0 0 0
+SCRIPT
+    walk_run 32
+    n=0
+    for spec in "0.5 vx 0.25" "5.5 vy 0.15" "10.5 vx -0.25" "15.5 vy -0.15" "20.5 wz 0.5" "25.5 wz -0.5"; do
+      set -- $spec
+      t=$(( $(step_tick) + $(awk -v t="$1" 'BEGIN { printf "%d", t / 0.002 + 0.5 }') + 1 ))
+      approx "$(at cmd_$2 "$t")" "$3" && [ "$(at cmd_source "$t")" = pat-ctl ] ||
+        fail "tick $t ($1 s after STEP): cmd_$2 $(at cmd_$2 "$t"), source $(at cmd_source "$t") (expected $3 from pat-ctl)"
+      n=$(( n + 1 ))
+    done
+    check "each of the $n commands reached the controller on STEP tick + t / 0.002 + 1 (tick log cmd_*)"
     ;;
   gamepad-course)
     # The pad drives: dead-man, sticks forward, sideways, turning, release, pat-ctl taking over, the pad taking the

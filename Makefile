@@ -36,7 +36,7 @@ TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_sim_world test_sim
               test_process_transports
 TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport|LatestValueMailbox
 
-.PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep sweep hil \
+.PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep sweep hil walk-check \
         bench-firmware kernel-test package package-test deploy
 
 all: build
@@ -47,6 +47,7 @@ help:
 	@echo "make bench       build (for the robot computer's instruction set) and run the benchmarks"
 	@echo "make collision-sweep  Mini Cheetah's high-speed self-collision sweep (paper Fig. 5/6) into out/collision-sweep/"
 	@echo "make sweep       the paper's push-recovery experiment at its size (10,000 trials) into out/sweep-paper/"
+	@echo "make walk-check  issue 26's walking table (60 s per motion, seeds 1-5 and held-out 201-205) into out/walk-check/"
 	@echo "make hil         pat-firmware against the simulator (two processes, lockstep; HIL_ARGS= for pat-sim hil)"
 	@echo "make bench-firmware  pat-firmware's real-time loop for 60 s beside cyclictest (MPC thread vs inline)"
 	@echo "make kernel-test boot the PREEMPT_RT kernel under QEMU and run the SocketCAN and firmware checks on vcan"
@@ -92,6 +93,13 @@ SWEEP_OUT ?= out/sweep-paper
 sweep: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target pat-sim
 	@$(BUILD)/sim_host/pat-sim sweep $(SWEEP_GRID) --out $(SWEEP_OUT)
+# Issue 26's walking table on the shipped pat.cfg (scripts/walk-tracking.sh; docs/results/walking/README.md): the
+# training seeds, then the held-out ones. Exit status: the criteria met on both.
+walk-check: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target pat-sim
+	@scripts/walk-tracking.sh --pat-sim $(BUILD)/sim_host/pat-sim --seeds "1 2 3 4 5" --out out/walk-check/training; a=$$?; \
+	 scripts/walk-tracking.sh --pat-sim $(BUILD)/sim_host/pat-sim --seeds "201 202 203 204 205" --out out/walk-check/heldout; \
+	 b=$$?; exit $$(( a || b ))
 # The kernel test bench: Debian's PREEMPT_RT kernel under QEMU with vcan (scripts/kernel-test/run.sh). Builds only
 # the programs it puts into the guest (those that exist: build/kernel-test-targets.txt).
 kernel-test: configure

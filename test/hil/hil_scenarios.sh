@@ -125,7 +125,8 @@ pad_configs() {  # extra sed expressions for the robot configuration...
 }
 # Runs the scenario's script for $1 s, then the checks every walking scenario shares: the firmware exited 0, the
 # lifecycle and the MPC as in the stepping test, no allocation on the control thread, no record dropped, and (while
-# the controller does not take the walking command) the true state bit-identical to the in-process `pat-sim step`.
+# the controller does not take the walking command) the true state bit-identical to the in-process `pat-sim step`;
+# once it does, for a pat-ctl-only script, bit-identical to the in-process `pat-sim walk --profile` of its commands.
 walk_run() {  # $1: duration; the remaining arguments go to pat-sim hil
   local duration=$1; shift
   "$sim" step --duration "$duration" --out "$work/inproc" > "$work/inproc.out" 2>&1

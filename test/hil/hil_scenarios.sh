@@ -173,6 +173,9 @@ walk_run() {  # $1: duration; the remaining arguments go to pat-sim hil
     awk -v m="$moved" 'BEGIN { exit !(m > 0.15) }' || fail "the walking commands moved the base only $moved m"
     check "the commands walked the robot up to $moved m from its start"
   else
+    # Not yet for a pad's script: its requests taken from the tick log (cmd_*, exact) as a course gave the same true
+    # state for 816 rows of gamepad-course and then differed by 8e-10 m, 16 ticks after the stick went from forward
+    # to sideways; not understood, so not checked.
     echo "note: the controller takes the walking command; no in-process pat-sim walk comparison for a pad's script"
   fi
 }

@@ -87,10 +87,10 @@ grep -q "check-grab: EBUSY (grabbed by another process)" /tmp/pad.out || fail "a
 echo "gamepad scenario: a second reader's EVIOCGRAB: EBUSY (the firmware holds the grab)"
 
 # 2. The dead-man and the sticks. -512 of the device's -1024..1023 (flat 32): (511.5 - 32) / (1023.5 - 32) of
-# (0.2 + 0.02) m/s (pat.cfg: walk.max_vx_forward + walk.deadband_linear) = 0.106 forward; with xpad's 16-bit range
+# (0.25 + 0.02) m/s (pat.cfg: walk.max_vx_forward + walk.deadband_linear) = 0.131 forward; with xpad's 16-bit range
 # it would be 0.000.
 say "report BTN_TL=1 ABS_Y=-512"
-wait_field 10 gamepad_teleop "^dead-man held \(commanding\); request vx 0.106 vy 0.000 wz 0.000" ||
+wait_field 10 gamepad_teleop "^dead-man held \(commanding\); request vx 0.131 vy 0.000 wz 0.000" ||
   fail "the stick forward with the dead-man held did not reach the firmware: $(field gamepad_teleop)"
 echo "gamepad scenario: dead-man and half forward: gamepad_teleop: $(field gamepad_teleop | cut -d';' -f1-2)"
 say "report ABS_Y=0 ABS_X=1023 ABS_RX=-1024"

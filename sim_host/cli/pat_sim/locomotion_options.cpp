@@ -66,6 +66,9 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
                 "yaw rate %.3f rad/s (max %.3f)\n",
                 r.tracking.counted, r.tracking.linear_rms, r.tracking.max_linear_error, r.tracking.yaw_rate_rms,
                 r.tracking.max_yaw_rate_error);
+    std::printf("  per axis of the heading frame: forward error RMS %.3f m/s (mean %+.3f), lateral RMS %.3f m/s "
+                "(mean %+.3f)\n",
+                r.tracking.forward_rms, r.tracking.forward_mean, r.tracking.lateral_rms, r.tracking.lateral_mean);
   }
   std::printf("  touchdowns %zu (crossing steps %d), max touchdown error %.3f m\n", r.touchdowns.size(),
               r.crossing_steps, r.max_touchdown_error);
@@ -78,8 +81,9 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
               static_cast<unsigned long long>(r.self_collisions), r.max_penetration, r.min_capsule_clearance);
   if (options.print_steps) printStepReport(r.steps, push ? lo.push_start - 0.3 : 0.0, stdout);
   if (!options.out.empty()) {
-    std::printf("  wrote %s/%s.{csv,json,svg}, %s_columns.csv, %s_feet.svg and steps.csv\n", options.out.c_str(),
-                lo.scenario.c_str(), lo.scenario.c_str(), lo.scenario.c_str());
+    std::printf("  wrote %s/%s.{csv,json,svg}, %s_columns.csv, %s_feet.svg%s and steps.csv\n", options.out.c_str(),
+                lo.scenario.c_str(), lo.scenario.c_str(), lo.scenario.c_str(),
+                lo.walk_profile.empty() ? "" : (", " + lo.scenario + "_velocity.{csv,svg}, " + lo.scenario + "_path.svg").c_str());
   }
   if (log) {
     std::printf("  wrote %s (%llu messages; open it in Foxglove or with pat-sim view)\n", options.log.c_str(),

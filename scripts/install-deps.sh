@@ -6,7 +6,7 @@
 #   install-deps.sh clang      also clang and its sanitizer and libFuzzer runtimes (make debug-test, make fuzz)
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libode-dev libtinyxml2-dev nlohmann-json3-dev
-          libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache libcli11-dev libzstd-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev valgrind ccache libcli11-dev libzstd-dev libboost-dev)
 # The replay page and the log checks (tools/replay: node and npm; Chromium for the headless page test). A node
 # that did not come from Debian (e.g. NodeSource's, which carries its own npm) is kept.
 packages+=(chromium)

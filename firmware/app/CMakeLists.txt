@@ -2,11 +2,12 @@
 # part of firmware/ that may use hal/ (sockets, threads, files, clocks); the controller it runs is the same code
 # the simulator drives.
 add_library(rmpwbc_app STATIC robot_config.cpp operator_channel.cpp nonrealtime_service.cpp pat_robot.cpp
-            firmware_run_log.cpp)
+            firmware_messages.cpp firmware_run_log.cpp firmware_live_source.cpp)
 add_library(rmpwbc::app ALIAS rmpwbc_app)
 target_link_libraries(rmpwbc_app PUBLIC rmpwbc_options rmpwbc::pat_locomotion rmpwbc::locomotion_config
                       rmpwbc::model_pat rmpwbc::hal_motor rmpwbc::hal_socketcan rmpwbc::hal_unixcan rmpwbc::hal_imu
-                      rmpwbc::hal_mocap rmpwbc::hal_rt rmpwbc::hal_alloc rmpwbc::log Threads::Threads)
+                      rmpwbc::hal_mocap rmpwbc::hal_rt rmpwbc::hal_alloc rmpwbc::log rmpwbc::telemetry
+                      Threads::Threads)
 
 add_executable(pat-firmware pat_firmware_main.cpp)
 target_link_libraries(pat-firmware PRIVATE rmpwbc::app)

@@ -1,16 +1,7 @@
 // pat-firmware's log as MCAP (log.path ending in .mcap), written by the non-real-time thread from the control
 // thread's TickLogRecords (the tick only fills the fixed-size record; all encoding happens here). The channels
-// read like pat-sim's (sim_host/scenarios/pat_run_log.hpp) where the robot has the data:
-//   /tf                [foxglove.FrameTransforms] world -> body -> links from the ESTIMATE (estimated base pose,
-//                                                 measured joint angles; the IMU's attitude before STEP)
-//   /joint_states      [rmpwbc.JointStates]       measured q, qd, tau and the sent q_des, qd_des, kp, kd, tau_ff
-//   /sensors           [rmpwbc.SensorFrame]       IMU and motion capture
-//   /base_state        [rmpwbc.BaseState]         estimate vs motion capture
-//   /controller/status [rmpwbc.ControllerStatus]  phase, contacts, touchdowns, MPC/WBC forces, footstep targets,
-//                                                 capsule distance, RMPs, safety (zero outside STEP)
-//   /timing            [rmpwbc.Timing]            wake latency, read, control, write, total (us), overrun
-//   /lifecycle         [rmpwbc.Lifecycle]         state, reason, fault latched, bus and sensor counters, the
-//                                                 safe-off recovery after a bus fault (phase, attempts, confirmed)
+// (firmware_messages.hpp) read like pat-sim's (sim_host/scenarios/pat_run_log.hpp) where the robot has the data,
+// and like the live view's (firmware_live_source.hpp): the same encoder.
 // One message per channel per logged record (log.every_ticks). Times: the robot clock (ns). Chunk size, chunk
 // duration and compression come from the robot configuration (log.chunk_bytes, log.chunk_seconds,
 // log.compression); every chunk is flushed and fdatasync'ed, so a power loss keeps all closed chunks.
@@ -20,6 +11,7 @@
 #include <cstdint>
 #include <string>
 
+#include "firmware/app/firmware_messages.hpp"
 #include "firmware/app/tick_log_record.hpp"
 #include "firmware/log/mcap_writer.hpp"
 
@@ -38,10 +30,9 @@ class FirmwareRunLog {
   [[nodiscard]] const log::McapWriter& writer() const { return writer_; }
 
  private:
-  static constexpr std::uint64_t kChannels = 7;  // messages per record
   log::McapWriter writer_;
-  std::uint16_t tf_ = 0, joints_ = 0, sensors_ = 0, base_ = 0, status_ = 0, timing_ = 0, lifecycle_ = 0;
-  std::array<bool, 2> was_in_contact_{true, true};
+  std::array<std::uint16_t, kFirmwareChannels> ids_{};
+  FirmwareMessageEncoder encoder_;
 };
 
 }  // namespace rmpwbc::app

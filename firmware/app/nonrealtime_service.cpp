@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "firmware/safety/safety_supervisor.hpp"
+#include "hal/rt/nonrealtime_thread.hpp"
 
 namespace rmpwbc::app {
 namespace {
@@ -65,12 +66,41 @@ std::string NonRealtimeService::open() {
     if (log_ == nullptr) return "log " + config_.log_path + ": " + std::strerror(errno);
     writeLogHeader();
   }
+  if (config_.live_enabled) {
+    live_source_ = std::make_unique<FirmwareLiveSource>(config_.live_rate_hz);
+    telemetry::TelemetryServerSettings live;
+    live.address = config_.live_address;
+    live.port = config_.live_port;
+    live.max_clients = config_.live_max_clients;
+    live.name = "pat-firmware";
+    const int avoid_cpu = config_.control_cpu;
+    live.on_thread_start = [avoid_cpu] {
+      if (const std::string e = hal::rt::leaveRealtimeScheduling(avoid_cpu); !e.empty()) {
+        std::fprintf(stderr, "pat-firmware: live view thread: %s\n", e.c_str());
+      }
+    };
+    live.on_event = [](const std::string& line) {
+      std::printf("%s\n", line.c_str());
+      std::fflush(stdout);
+    };
+    live_ = std::make_unique<telemetry::TelemetryServer>(std::move(live), *live_source_);
+    if (std::string e = live_->start(); !e.empty()) return e + " (live.address, live.port)";
+    std::printf("pat-firmware: live view (Foxglove WebSocket, foxglove.websocket.v1) on ws://%s:%d, at most %d clients\n",
+                config_.live_address.c_str(), live_->port(), config_.live_max_clients);
+    std::fflush(stdout);
+  }
   return {};
 }
 
 void NonRealtimeService::start() {
   running_.store(true);
-  thread_ = std::thread([this] { loop(); });
+  thread_ = std::thread([this] {
+    // Started by the control thread after its real-time set-up: not at its priority, not on its CPU.
+    if (const std::string e = hal::rt::leaveRealtimeScheduling(config_.control_cpu); !e.empty()) {
+      std::fprintf(stderr, "pat-firmware: non-real-time thread: %s\n", e.c_str());
+    }
+    loop();
+  });
 }
 
 void NonRealtimeService::stop() {
@@ -84,6 +114,8 @@ void NonRealtimeService::stop() {
     // Closed but kept: the final status still reports what the log holds (or lost).
     if (const std::string e = mcap_->close(); !e.empty()) std::fprintf(stderr, "pat-firmware: log %s\n", e.c_str());
   }
+  // After the last records: a client sees the run to its end, then "server shutting down" (code 1001).
+  if (live_ != nullptr) live_->stop();
   if (fd_ >= 0) {
     ::close(fd_);
     ::unlink(config_.operator_socket.c_str());
@@ -178,6 +210,7 @@ void NonRealtimeService::drainRecords() {
     printed_transitions_ = r.transitions;
     latest_ = r;
     have_latest_ = true;
+    if (live_source_ != nullptr) live_source_->offer(r);
     if ((log_ != nullptr || mcap_ != nullptr) && r.tick % static_cast<std::uint64_t>(config_.log_every_ticks) == 0) {
       if (log_ != nullptr) writeLogLine(r);
       if (mcap_ != nullptr) {
@@ -245,6 +278,7 @@ std::string NonRealtimeService::statusText() {
       << ", chunks " << w.chunkCount() << ", bytes " << w.bytesWritten() << ", lost " << w.lostMessages() << ")\n";
     if (!w.error().empty()) s << "log_error: " << w.error() << "\n";
   }
+  if (live_ != nullptr) s << telemetry::formatStatus(live_->status());
   s << extra;
   return s.str();
 }

@@ -2,6 +2,9 @@
 // control thread's per-tick records (lock-free ring; a full ring drops records and counts them, it never blocks
 // the tick), keeps the timing histograms, writes the log, and serves the operator's socket (operator_channel.hpp).
 // Commands go the other way through a second ring and are taken by the control thread at its next tick.
+// With live.enabled it also runs the live view (firmware/telemetry/, its own thread): every drained record is
+// offered to it through one more lock-free ring (firmware_live_source.hpp), so neither the tick nor the log waits
+// for a client.
 #pragma once
 
 #include <atomic>
@@ -13,10 +16,12 @@
 #include <string>
 #include <thread>
 
+#include "firmware/app/firmware_live_source.hpp"
 #include "firmware/app/firmware_run_log.hpp"
 #include "firmware/app/operator_channel.hpp"
 #include "firmware/app/robot_config.hpp"
 #include "firmware/app/tick_log_record.hpp"
+#include "firmware/telemetry/telemetry_server.hpp"
 #include "hal/rt/execution_histogram.hpp"
 #include "hal/rt/spsc_ring.hpp"
 
@@ -38,7 +43,8 @@ class NonRealtimeService {
   NonRealtimeService(const NonRealtimeService&) = delete;
   NonRealtimeService& operator=(const NonRealtimeService&) = delete;
 
-  // Start-up: binds the operator socket and opens the log. Returns an error sentence, or empty.
+  // Start-up: binds the operator socket, opens the log and starts the live view (live.enabled). Returns an error
+  // sentence, or empty.
   std::string open();
   void start();
   // Drains what is left, closes the log and the socket.
@@ -63,6 +69,8 @@ class NonRealtimeService {
   int fd_ = -1;
   std::FILE* log_ = nullptr;          // log.path: the interim CSV
   std::unique_ptr<FirmwareRunLog> mcap_;  // log.path ending in .mcap: MCAP instead (firmware_run_log.hpp)
+  std::unique_ptr<FirmwareLiveSource> live_source_;    // live.enabled: the live view's records
+  std::unique_ptr<telemetry::TelemetryServer> live_;   // and its server
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::function<std::string()> extra_status_;

@@ -7,6 +7,9 @@
 
 #include "firmware/config/config_file.hpp"
 #include "firmware/log/mcap_writer.hpp"
+#include "firmware/telemetry/listen_address.hpp"
+#include "firmware/telemetry/telemetry_channel.hpp"
+#include "firmware/telemetry/telemetry_server.hpp"
 #include "hal/imu/mip_imu_parser.hpp"
 #include "hal/imu/serial_imu_port.hpp"
 
@@ -164,6 +167,20 @@ RobotConfig parseRobotConfig(const std::string& text, const std::string& origin)
                                 static_cast<int>(log::kMaxChunkBytes));
   c.log_chunk_seconds = r.number("log.chunk_seconds", log::kMinChunkSeconds, log::kMaxChunkSeconds);
   c.log_compression = r.choice("log.compression", {"none", "zstd"});
+  // The live view: bind loopback unless told otherwise; a port of 0 lets the kernel choose (printed at start);
+  // each client costs up to about 1.2 MiB (firmware/telemetry/telemetry_server.hpp), hence at most 32; a channel's
+  // rate is per second of robot time, at most one message per tick (500 Hz), 0 leaves the channel out.
+  c.live_enabled = r.boolean("live.enabled");
+  c.live_address = r.text("live.address", "an IPv4 address (127.0.0.1: this computer only)");
+  if (const std::string e = telemetry::checkIpv4Address(c.live_address); !e.empty()) {
+    throw ConfigError(origin + ": live.address: " + e);
+  }
+  c.live_port = r.integer("live.port", 0, 65535);
+  c.live_max_clients = r.integer("live.max_clients", 1, telemetry::kMaxLiveClients);
+  for (const FirmwareChannelInfo& channel : firmwareChannels()) {
+    c.live_rate_hz[static_cast<std::size_t>(channel.channel)] =
+        r.number(std::string("live.rate.") + channel.rate_key, 0.0, telemetry::kMaxChannelRateHz);
+  }
   c.operator_socket = r.text("operator.socket", "an absolute socket path");
   if (c.operator_socket.empty() || c.operator_socket[0] != '/' || c.operator_socket.size() > 107) {
     throw ConfigError(origin + ": operator.socket: needs an absolute path of at most 107 characters");

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 
+#include "firmware/app/firmware_messages.hpp"
 #include "hal/motor/joint_mapping.hpp"
 
 namespace rmpwbc::app {
@@ -86,6 +87,14 @@ struct RobotConfig {
   int log_chunk_bytes = 1 << 20;
   double log_chunk_seconds = 0.5;
   std::string log_compression = "zstd";    // none | zstd
+
+  // [live]: the live view, a Foxglove WebSocket server (firmware/telemetry/) on the non-real-time side, fed the
+  // same records as the log; loopback only unless the address says otherwise (README: an SSH tunnel).
+  bool live_enabled = false;
+  std::string live_address = "127.0.0.1";
+  int live_port = 8765;                    // 0: the kernel picks a free port (printed at start)
+  int live_max_clients = 4;
+  std::array<double, kFirmwareChannels> live_rate_hz{};  // per channel (firmwareChannels() order), Hz of robot time; 0: not served
 
   // [operator]
   std::string operator_socket;             // UNIX datagram socket pat-ctl talks to

@@ -152,9 +152,14 @@ void ClientSession::readDone(beast::error_code ec, std::size_t) {
     if (closing_) {
       reason = close_reason_;
     } else if (ec == websocket::error::closed) {
+      // No code in the client's close frame (1005): Beast reports 0.
       const websocket::close_reason& r = ws_.reason();
-      reason = "closed by the client (code " + std::to_string(static_cast<unsigned>(r.code)) +
-               (r.reason.empty() ? std::string(")") : ", '" + std::string(r.reason.c_str()).substr(0, 60) + "')");
+      reason = "closed by the client";
+      if (r.code != websocket::close_code::none) reason += " (code " + std::to_string(static_cast<unsigned>(r.code));
+      if (r.code != websocket::close_code::none && !r.reason.empty()) {
+        reason += ", '" + std::string(r.reason.c_str()).substr(0, 60) + "'";
+      }
+      if (r.code != websocket::close_code::none) reason += ")";
     } else if (ec == websocket::error::message_too_big) {
       reason = "disconnected: sent a message of more than " + std::to_string(limits_.max_message_bytes) +
                " bytes (closed with 1009)";

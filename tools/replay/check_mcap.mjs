@@ -23,8 +23,7 @@ import { readFileSync } from "node:fs";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { decompressHandlers } from "./src/mcap_decompress.js";
 import { crc32 } from "@foxglove/crc";
-import foxgloveJsonSchemas from "@foxglove/schemas/jsonschema.js";
-const foxgloveSchemas = foxgloveJsonSchemas;
+import { checkMessage } from "./json_schema_check.mjs";
 
 function fail(message) {
   console.error(`check_mcap: FAIL: ${message}`);
@@ -61,49 +60,6 @@ try {
   bytes = readFileSync(file);
 } catch (e) {
   fail(`${file}: ${e.message}`);
-}
-
-// A small JSON Schema checker (the subset the logs use: type, enum, properties, required, items).
-function validate(value, schema, path, requireAll = false) {
-  const t = schema.type;
-  const is = {
-    object: (v) => v !== null && typeof v === "object" && !Array.isArray(v),
-    array: Array.isArray,
-    number: (v) => typeof v === "number" && Number.isFinite(v),
-    integer: Number.isInteger,
-    string: (v) => typeof v === "string",
-    boolean: (v) => typeof v === "boolean",
-  };
-  if (Array.isArray(t)) {
-    // A union of simple types, e.g. ["number", "null"].
-    const ok = t.some((u) => (u === "null" ? value === null : is[u] && is[u](value)));
-    if (!ok) return `${path}: expected one of ${t.join("|")}, got ${JSON.stringify(value)?.slice(0, 80)}`;
-    return null;
-  }
-  if (t !== undefined) {
-    if (!is[t]) return `${path}: schema type '${t}' not supported by this checker`;
-    if (!is[t](value)) return `${path}: expected ${t}, got ${JSON.stringify(value)?.slice(0, 80)}`;
-  }
-  if (schema.enum && !schema.enum.includes(value)) {
-    return `${path}: ${JSON.stringify(value)?.slice(0, 80)} is not one of ${schema.enum.join("|")}`;
-  }
-  if (t === "object") {
-    for (const r of schema.required ?? []) if (!(r in value)) return `${path}: missing required field '${r}'`;
-    for (const [k, s] of Object.entries(schema.properties ?? {})) {
-      if (requireAll && !(k in value)) return `${path}: missing field '${k}' of Foxglove's schema`;
-      if (k in value) {
-        const e = validate(value[k], s, `${path}.${k}`, requireAll);
-        if (e) return e;
-      }
-    }
-  }
-  if (t === "array" && schema.items) {
-    for (let i = 0; i < value.length; ++i) {
-      const e = validate(value[i], schema.items, `${path}[${i}]`, requireAll);
-      if (e) return e;
-    }
-  }
-  return null;
 }
 
 // 1. Stream: every record in order, CRCs validated.
@@ -150,15 +106,8 @@ try {
         } catch (e) {
           fail(`${ch.topic}: message ${counts.get(ch.id)} is not JSON: ${e.message}`);
         }
-        const err = validate(msg, schemas.get(ch.schemaId).schema, ch.topic);
-        if (err) fail(`message ${counts.get(ch.id)} on ${err}`);
-        const name = schemas.get(ch.schemaId).name;
-        if (name.startsWith("foxglove.")) {
-          const official = foxgloveSchemas[name.slice("foxglove.".length)];
-          if (!official) fail(`${ch.topic}: ${name} is not one of Foxglove's schemas`);
-          const e2 = validate(msg, official, ch.topic, true);
-          if (e2) fail(`message ${counts.get(ch.id)} against Foxglove's ${name}: ${e2}`);
-        }
+        const err = checkMessage(msg, schemas.get(ch.schemaId).name, schemas.get(ch.schemaId).schema, ch.topic);
+        if (err) fail(`message ${counts.get(ch.id)} ${err}`);
         const prev = lastTime.get(ch.id);
         if (prev !== undefined && record.logTime < prev) fail(`${ch.topic}: log time goes back at message ${counts.get(ch.id)}`);
         lastTime.set(ch.id, record.logTime);

@@ -3,7 +3,7 @@
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(pat-sim main.cpp cli_options.cpp locomotion_options.cpp step_command.cpp push_command.cpp
                stand_command.cpp sweep_command.cpp faults_command.cpp hil_command.cpp view_command.cpp
-               replay_server.cpp)
+               replay_server.cpp live_view.cpp)
 target_link_libraries(pat-sim PRIVATE rmpwbc::pat_scenarios rmpwbc::push_recovery rmpwbc::fault_injection
                       rmpwbc::hil CLI11::CLI11)
 # pat-sim view serves the replay page this build bundles (tools/replay/CMakeLists.txt).

@@ -5,6 +5,7 @@
 
 #include "sim_host/scenarios/pat_locomotion_scenario.hpp"
 #include "sim_host/cli/pat_sim/cli_options.hpp"
+#include "sim_host/cli/pat_sim/live_view.hpp"
 
 namespace rmpwbc::sim::cli {
 
@@ -22,8 +23,9 @@ struct LocomotionCommandOptions {
   LocomotionScenarioOptions scenario;
   std::string out;
   std::string log;  // MCAP run log (pat_run_log.hpp)
+  LiveViewOptions live;  // --live (live_view.hpp)
 };
-// --duration, --seed, --config, --true-state, --out, --log.
+// --duration, --seed, --config, --true-state, --out, --log, --live and its --live-* options.
 void addLocomotionOptions(CLI::App& app, LocomotionCommandOptions& options);
 // Checks --out, runs the scenario, prints its summary; 0 recovered, 1 fell/stopped/collided.
 int runLocomotionCommand(const LocomotionCommandOptions& options);

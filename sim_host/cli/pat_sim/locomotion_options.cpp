@@ -23,6 +23,7 @@ void addLocomotionOptions(CLI::App& app, LocomotionCommandOptions& o) {
                  "write the run as an MCAP log for Foxglove and the replay page (pat-sim view): transforms, joint "
                  "states, sensors, estimate vs truth, controller status, 3D scene")
       ->type_name("FILE.mcap");
+  addLiveViewOptions(app, o.live);
 }
 
 int runLocomotionCommand(const LocomotionCommandOptions& options) {
@@ -37,10 +38,19 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
       throw UsageError(std::string("--log: ") + e.what());
     }
   }
+  // Listening before the run too: a port in use fails before the simulation.
+  std::unique_ptr<LiveView> live;
+  if (!options.live.listen.empty()) live = std::make_unique<LiveView>(options.live);
   LocomotionScenarioOptions run_options = lo;
   // Encoded tick by tick as the run goes: a long run needs no memory per tick for its log.
-  if (log) run_options.on_frame = [&log](const PatRunFrame& f) { log->record(f); };
+  if (log || live) {
+    run_options.on_frame = [&log, &live](const PatRunFrame& f) {
+      if (log) log->record(f);
+      if (live) live->frame(f);
+    };
+  }
   const LocomotionScenarioResult r = runLocomotionScenario(run_options);
+  if (live) live->stop();
   if (!options.out.empty()) writeLocomotionOutputs(lo, r, options.out);
   if (log) log->close();
   const bool push = lo.scenario == "push";

@@ -37,7 +37,7 @@ TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_mc_collision_tunin
 TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport
 
 .PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep collision-tune sweep hil \
-        bench-firmware kernel-test package package-test deploy
+        bench-firmware soak kernel-test package package-test deploy
 
 all: build
 
@@ -49,6 +49,7 @@ help:
 	@echo "make collision-tune   the tuned APF / CBF / RMP comparison (training + held-out seeds) and the scaling figure into out/collision-tune/"
 	@echo "make sweep       the paper's push-recovery experiment at its size (10,000 trials) into out/sweep-paper/"
 	@echo "make hil         pat-firmware against the simulator (two processes, lockstep; HIL_ARGS= for pat-sim hil)"
+	@echo "make soak        one hour of pat-firmware against pat-sim hil with its log and a live client (SOAK_SECONDS=120 for a try)"
 	@echo "make bench-firmware  pat-firmware's real-time loop for 60 s beside cyclictest (MPC thread vs inline)"
 	@echo "make kernel-test boot the PREEMPT_RT kernel under QEMU and run the SocketCAN and firmware checks on vcan"
 	@echo "make package     the robot computer's .deb (x86-64-v3) in $(PACKAGE_BUILD)/package/"
@@ -130,6 +131,13 @@ demo: build
 hil: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target pat-firmware pat-ctl pat-sim
 	@scripts/run-hil.sh $(BUILD) $(HIL_ARGS)
+
+# The one-hour soak (issue 27; not in make test): SOAK_SECONDS=120 make soak for a two-minute try. Figures of the
+# hour: docs/results/soak-1h/README.md.
+SOAK_OUT ?= out/soak
+soak: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target pat-firmware pat-sim pat-ctl pat-log replay_page
+	@scripts/soak.sh $(BUILD) $(SOAK_OUT)
 
 bench-firmware: configure
 	@cmake --build $(BUILD) -j $(JOBS) --target pat-firmware pat-sim

@@ -15,6 +15,8 @@ constexpr const char* kHilUsage =
     "Serves Pat's ODE world to a running pat-firmware (start it first with a robot configuration whose can.bus,\n"
     "imu.device, mocap.port and operator.socket match these options) and plays the operator: hold, step, stop.\n"
     "  --mode <lockstep|realtime>  lockstep (default): deterministic, one control period per SYNC frame\n"
+    "  --pace <factor>             lockstep at most <factor> times real time (1: real time; default 0: as fast\n"
+    "                              as pat-firmware answers)\n"
     "  --can <path>                CAN socket to listen on (default /tmp/pat-hil/can0)\n"
     "  --imu <path>                where to link the IMU pseudo-terminal (default /tmp/pat-hil/imu)\n"
     "  --mocap-port <port>         UDP port on 127.0.0.1 for the mocap packets (default 24601)\n"
@@ -137,6 +139,8 @@ int runHilCommand(int argc, char** argv) {
       const std::string v = value();
       if (v != "lockstep" && v != "realtime") fail("--mode must be lockstep or realtime, got '" + v + "'");
       o.lockstep = v == "lockstep";
+    } else if (a == "--pace") {
+      o.pace = number(a, value(), 0.0, 1000.0);
     } else if (a == "--can") {
       o.can_socket = value();
     } else if (a == "--imu") {

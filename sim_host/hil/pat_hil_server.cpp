@@ -196,6 +196,14 @@ HilResult runHilServer(const HilOptions& o) {
   for (;;) {
     CollectResult c;
     if (o.lockstep) {
+      if (o.pace > 0.0) {
+        // Paced lockstep (--pace): one period per 2 ms / pace of wall time at most; after a stall (the machine
+        // was busy) the pace restarts from now instead of running fast to catch up.
+        next_wake += std::chrono::nanoseconds(static_cast<std::int64_t>(2e6 / o.pace));
+        const auto now = Clock::now();
+        if (next_wake < now - std::chrono::milliseconds(100)) next_wake = now;
+        std::this_thread::sleep_until(next_wake);
+      }
       c = actuation.collect(idle, true);
     } else {
       next_wake += std::chrono::microseconds(2000);

@@ -65,6 +65,8 @@ struct HilFault {
 
 struct HilOptions {
   bool lockstep = true;
+  double pace = 0.0;              // lockstep only: at most this many times real time (0: as fast as the program
+                                  // answers); the wait falls in the program's read of its sensors
   std::string can_socket = "/tmp/pat-hil/can0";
   std::string imu_link = "/tmp/pat-hil/imu";        // symlink to the pseudo-terminal's slave
   int mocap_port = 24601;

@@ -1,0 +1,66 @@
+// The soak's tick timing from pat-firmware's own MCAP log (scripts/soak.sh): the /timing messages (one per tick) of
+// the first and of the last minute of STEP, read through the log's indexes (@mcap/core's McapIndexedReader seeks to
+// the two windows; the hour between is not read), and their percentiles.
+// Usage: node soak_timing.mjs LOG.mcap STEP_TICK END_TICK [WINDOW_S]
+//   STEP_TICK: the tick of HOLD -> STEP; END_TICK: the tick STEP ended at (pat-firmware's lifecycle lines).
+// Prints, per window, "window <first|last>: ticks A..B (N messages): total_us p50 X p99 Y max Z; control_us p99 W;
+// wake_latency_us p99 V; overruns K" and exits 0; 1 when a window holds no /timing message.
+import { open } from "node:fs/promises";
+import { McapIndexedReader } from "@mcap/core";
+import { decompressHandlers } from "./src/mcap_decompress.js";
+
+const [file, stepArg, endArg, windowArg] = process.argv.slice(2);
+if (!file || !stepArg || !endArg) {
+  console.error("usage: soak_timing.mjs LOG.mcap STEP_TICK END_TICK [WINDOW_S]");
+  process.exit(2);
+}
+const stepTick = BigInt(stepArg), endTick = BigInt(endArg);
+const windowTicks = BigInt(Math.round(Number(windowArg ?? 60) / 0.002));
+const handle = await open(file, "r");
+const { size } = await handle.stat();
+const readable = {
+  size: async () => BigInt(size),
+  read: async (offset, length) => {
+    const buffer = Buffer.alloc(Number(length));
+    await handle.read(buffer, 0, Number(length), Number(offset));
+    return new Uint8Array(buffer.buffer, buffer.byteOffset, buffer.length);
+  },
+};
+const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+const timing = [...reader.channelsById.values()].find((c) => c.topic === "/timing");
+if (!timing) { console.error("soak_timing: no /timing channel"); process.exit(1); }
+const decoder = new TextDecoder();
+// One tick's log time from the first /timing message (lockstep: one tick per 2 ms period of robot time).
+let first = null;
+for await (const m of reader.readMessages({ topics: ["/timing"] })) { first = m; break; }
+const tick0 = BigInt(JSON.parse(decoder.decode(first.data)).tick);
+const timeOf = (tick) => first.logTime + (tick - tick0) * 2000000n;
+
+function percentile(sorted, p) {
+  if (sorted.length === 0) return NaN;
+  return sorted[Math.min(sorted.length - 1, Math.floor(p * sorted.length))];
+}
+async function windowStats(name, fromTick, toTick) {
+  const values = { total_us: [], control_us: [], wake_latency_us: [] };
+  let overruns = 0, n = 0, lo = null, hi = null;
+  for await (const m of reader.readMessages({ topics: ["/timing"], startTime: timeOf(fromTick), endTime: timeOf(toTick) })) {
+    const t = JSON.parse(decoder.decode(m.data));
+    const tick = BigInt(t.tick);
+    if (tick < fromTick || tick > toTick) continue;
+    ++n;
+    lo = lo === null || tick < lo ? tick : lo;
+    hi = hi === null || tick > hi ? tick : hi;
+    for (const k of Object.keys(values)) values[k].push(t[k]);
+    if (t.overrun) ++overruns;
+  }
+  if (n === 0) { console.error(`soak_timing: no /timing message in ticks ${fromTick}..${toTick}`); process.exit(1); }
+  for (const k of Object.keys(values)) values[k].sort((a, b) => a - b);
+  const f = (x) => x.toFixed(1);
+  const s = values.total_us;
+  console.log(`window ${name}: ticks ${lo}..${hi} (${n} messages): total_us p50 ${f(percentile(s, 0.5))} ` +
+              `p99 ${f(percentile(s, 0.99))} max ${f(s[s.length - 1])}; control_us p99 ${f(percentile(values.control_us, 0.99))}; ` +
+              `wake_latency_us p99 ${f(percentile(values.wake_latency_us, 0.99))}; overruns ${overruns}`);
+}
+await windowStats("first", stepTick, stepTick + windowTicks - 1n);
+await windowStats("last", endTick - windowTicks + 1n, endTick);
+await handle.close();

@@ -14,6 +14,10 @@ set_tests_properties(test_mcap_read_back PROPERTIES LABELS log TIMEOUT 60)
 add_test(NAME test_mcap_recover COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_recover.sh $<TARGET_FILE:pat-sim>
          $<TARGET_FILE:pat-log> ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_mcap_recover PROPERTIES LABELS log TIMEOUT 120)
+# pat-sim's live view (step --live) with Foxglove's client library and the bad clients (tools/replay/check_live.mjs).
+add_test(NAME test_live_view COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live_view.sh $<TARGET_FILE:pat-sim>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_live_view PROPERTIES LABELS log TIMEOUT 120)
 # The replay page (tools/replay) in headless Chromium.
 add_test(NAME test_replay_page COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_page.sh ${PROJECT_BINARY_DIR}
          ${PROJECT_SOURCE_DIR})

@@ -25,8 +25,10 @@
 //     and afterwards the watcher's messages show no gap (none dropped while the bad clients ran).
 // Usage: node check_live.mjs ws://HOST:PORT [--expect topic=schema,...] [--rates topic=hz,...] [--seconds S]
 //                            [--min-count N] [--bad list|all] [--max-clients N] [--stall-seconds S]
+//                            [--schemas-out FILE] (the advertised topics, schema names and schemas, as JSON)
 // Exit 0 with "check_live: OK: ..." when every check holds, 1 with the reason otherwise.
 import { randomBytes } from "node:crypto";
+import { writeFileSync } from "node:fs";
 import http from "node:http";
 import net from "node:net";
 import WebSocket from "ws";
@@ -65,6 +67,7 @@ let minCount = 1;
 let bad = [];
 let maxClients = 4;
 let stallSeconds = 8;
+let schemasOut = null;
 const allBad = ["no-subprotocol", "plain-http", "garbage-json", "unknown-channel", "oversized", "bad-frames", "never-reads", "too-many"];
 for (let i = 1; i < args.length; ++i) {
   const value = () => args[++i] ?? fail(`${args[i - 1]} needs a value`);
@@ -88,6 +91,7 @@ for (let i = 1; i < args.length; ++i) {
     for (const b of bad) if (!allBad.includes(b)) fail(`unknown bad client '${b}' (${allBad.join(", ")})`);
   } else if (args[i] === "--max-clients") maxClients = Number(value());
   else if (args[i] === "--stall-seconds") stallSeconds = Number(value());
+  else if (args[i] === "--schemas-out") schemasOut = value();
   else fail(`unknown argument ${args[i]}`);
 }
 
@@ -137,6 +141,10 @@ if (expect) {
     if (c.schemaName !== schema) fail(`${topic}: schema ${c.schemaName}, expected ${schema}`);
   }
   for (const c of channels) if (!expect.has(c.topic)) fail(`unexpected channel ${c.topic}`);
+}
+if (schemasOut) {
+  // For same_schemas.mjs: the advertised channels, to compare with an MCAP log's Schema records.
+  writeFileSync(schemasOut, JSON.stringify(Object.fromEntries(channels.map((c) => [c.topic, { schemaName: c.schemaName, schema: c.schema }])), null, 1));
 }
 ok(`advertised ${channels.length} channels with JSON Schemas: ${channels.map((c) => `${c.topic} [${c.schemaName}]`).join(", ")}`);
 

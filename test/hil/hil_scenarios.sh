@@ -7,7 +7,7 @@
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
 #            mocap-nan | config-errors | mcap-log | mcap-log-full-disk | all-motors-silent | motor-error-code | bus-off | can-closed |
 #            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun | bus-off-retry |
-#            can-closed-sigterm | joint-velocity-implausible
+#            can-closed-sigterm | joint-velocity-implausible | live-view
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
 build=$1 src=$2 scenario=$3
@@ -568,6 +568,74 @@ case $scenario in
     check "pat-ctl status: overruns $overruns"
     check_bus_damped 400  # about 1 s x 500 Hz x 6 motors of damping
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
+    ;;
+  live-view)
+    # pat-firmware's live view with Foxglove's client library (tools/replay/check_live.mjs: channels and schemas,
+    # subscribe, decoded messages against the MCAP checks' schemas, rates, unsubscribe) and every bad client while
+    # the robot steps; the run paced at real time (pat-sim hil --pace 1) for the clients' wall-clock timeouts.
+    # The firmware's side: each bad client's reason, the one that never reads disconnected ("not reading"), and
+    # the control loop untouched: the true state bit-identical to the in-process run, zero allocations on the
+    # control thread, no overrun, no late MPC result, no log record dropped, the RSS bounded.
+    make_configs 500 "$src/sim_host/config/pat.cfg"
+    sed -i -e "s#^path = .*pat-firmware.csv#path = $work/fw.mcap#" -e "/^\[live\]/,/^\[/ s#^max_clients = .*#max_clients = 3#" \
+      "$work/robot.cfg"
+    grep -q "^path = $work/fw.mcap" "$work/robot.cfg" && grep -q "^max_clients = 3" "$work/robot.cfg" ||
+      fail "could not set log.path and live.max_clients"
+    command -v node > /dev/null || fail "node not found: scripts/install-deps.sh installs it"
+    "$sim" step --duration 40 --out "$work/inproc" > "$work/inproc.out" 2>&1 || fail "in-process pat-sim step: $(tail -n 3 "$work/inproc.out")"
+    start --duration 40 --pace 1
+    for _ in $(seq 200); do grep -q "live view .* on ws://" "$work/fw.out" && break; sleep 0.05; done
+    url=$(sed -n 's#^pat-firmware: live view .* on \(ws://[0-9.]*:[0-9]*\),.*#\1#p' "$work/fw.out")
+    [ -n "$url" ] || fail "pat-firmware printed no live view address"
+    grep -q "^pat-firmware: live view (Foxglove WebSocket, foxglove.websocket.v1) on ws://127.0.0.1:[0-9]*, at most 3 clients$" \
+      "$work/fw.out" || fail "the live view is not on loopback with 3 clients: $(grep 'live view' "$work/fw.out")"
+    for _ in $(seq 400); do grep -q "HOLD -> STEP" "$work/fw.out" && break; sleep 0.05; done
+    grep -q "HOLD -> STEP" "$work/fw.out" || fail "never reached STEP"
+    rss() { sed -n 's/^VmRSS:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$fw_pid/status" 2>/dev/null; }
+    rss_before=$(rss)
+    ( while kill -0 "$fw_pid" 2>/dev/null; do rss >> "$work/rss.txt"; sleep 0.2; done ) &
+    node "$src/tools/replay/check_live.mjs" "$url" --schemas-out "$work/advertised.json" --seconds 3 --min-count 2 \
+      --bad all --max-clients 3 --stall-seconds 12 \
+      --expect "/tf=foxglove.FrameTransforms,/joint_states=rmpwbc.JointStates,/sensors=rmpwbc.SensorFrame,/base_state=rmpwbc.BaseState,/controller/status=rmpwbc.ControllerStatus,/timing=rmpwbc.Timing,/lifecycle=rmpwbc.Lifecycle" \
+      --rates "/tf=50,/joint_states=50,/sensors=20,/base_state=20,/controller/status=50,/timing=10,/lifecycle=5" ||
+      fail "check_live"
+    rss_after=$(rss)
+    live=$("$ctl" --socket "$work/operator.sock" status 2>&1) || fail "pat-ctl status: $live"
+    echo "$live" | grep -q "^live: listening ws://127.0.0.1:[0-9]* (clients 0 of 3; connections [0-9]*, refused 3, disconnected [1-9][0-9]*; published [1-9][0-9]*, dropped [1-9][0-9]*; records not handed over 0)$" ||
+      fail "pat-ctl status: $(echo "$live" | grep '^live')"
+    echo "$live" | grep -q "^live_closed [0-9]*: 127.0.0.1:[0-9]*: refused: too many clients (3 connected, at most 3)" ||
+      fail "pat-ctl status does not list the refused client: $(echo "$live" | grep '^live')"
+    check "pat-ctl status: $(echo "$live" | grep '^live:')"
+    finish
+    cat "$work/sim.out"
+    [ "$fw_rc" -eq 0 ] && [ "$sim_rc" -eq 0 ] || fail "pat-firmware exit $fw_rc, pat-sim hil exit $sim_rc (both 0 expected)"
+    check "the robot stepped 40 s to the end, pat-firmware exited 0 after SIGTERM"
+    for want in "refused: offered no supported subprotocol" "refused: a plain HTTP request, not a WebSocket upgrade" \
+                "disconnected: sent a message of more than 65536 bytes (closed with 1009)" \
+                "disconnected: broke the WebSocket protocol: The WebSocket frame was unmasked (closed with 1002)" \
+                "disconnected: broke the WebSocket protocol: The WebSocket frame contained an illegal opcode (closed with 1002)" \
+                "refused: too many clients (3 connected, at most 3)"; do
+      grep -q "^live: client [0-9]* ([0-9.:]*): $want" "$work/fw.out" || fail "no client ended with '$want'"
+    done
+    check "pat-firmware's reasons: subprotocol, plain HTTP, 1009, 1002 (unmasked, bad opcode), too many clients"
+    stalled=$(grep -m 1 "): disconnected: not reading" "$work/fw.out") ||
+      fail "the client that never read was not disconnected: $(grep '^live: client' "$work/fw.out" | tail -n 8)"
+    check "never-reads: $stalled"
+    grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "the control thread allocated after start-up"
+    grep -q "^overruns: 0$" "$work/fw.out" || fail "overruns: $(grep '^overruns' "$work/fw.out")"
+    grep -q "^mpc_requests: [1-9][0-9]* (late 0)$" "$work/fw.out" || fail "MPC results late or no MPC"
+    grep -q "log_records: [0-9]* (dropped 0)" "$work/fw.out" || fail "log records dropped"
+    grep -q "^log_file: closed (messages [1-9][0-9]*, chunks [1-9][0-9]*, bytes [1-9][0-9]*, lost 0)$" "$work/fw.out" ||
+      fail "the log lost messages: $(grep '^log_file' "$work/fw.out")"
+    check "the control thread did not notice: zero allocations, no overrun, no late MPC result, no record dropped, the log whole; $(grep '^tick_control_us' "$work/fw.out")"
+    same_trajectory "$work/inproc/step.csv" "$work/hil/hil.csv" || fail "the HIL trajectory with the live view differs from the in-process run"
+    check "true state bit-identical to the in-process run while the clients came and went"
+    rss_max=$(sort -n "$work/rss.txt" | tail -n 1)
+    # Bounded: each client at most its queue (1 MiB) and the kernel's send buffer (256 KiB); 3 of them plus slack.
+    [ $(( rss_max - rss_before )) -le 6144 ] || fail "RSS grew from $rss_before KiB to $rss_max KiB with the clients"
+    check "RSS of pat-firmware: $rss_before KiB at STEP, at most $rss_max KiB with the clients, $rss_after KiB after them"
+    node "$src/tools/replay/same_schemas.mjs" "$work/advertised.json" "$work/fw.mcap" || fail "live and logged schemas differ"
+    check "the live view advertised the log's channels with the log's schemas"
     ;;
   config-errors)
     base=$src/firmware/app/config/pat-robot-hil.cfg

@@ -4,3 +4,4 @@
 # library: test/log (pat-sim --live) and test/hil (pat-firmware, Hil.live-view).
 rmpwbc_add_test(test_foxglove_protocol SOURCES test_foxglove_protocol.cpp LIBS rmpwbc::telemetry LABELS log)
 rmpwbc_add_test(test_telemetry_parts SOURCES test_telemetry_parts.cpp LIBS rmpwbc::telemetry LABELS log)
+rmpwbc_add_test(test_telemetry_server SOURCES test_telemetry_server.cpp LIBS rmpwbc::telemetry LABELS log)

@@ -1,5 +1,6 @@
 #include "firmware/log/mcap_writer.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,7 +23,11 @@ std::string McapWriter::open(const std::string& path, std::string_view profile, 
   if (file_ != nullptr) return "mcap " + path + ": the writer is already open (" + path_ + ")";
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (file == nullptr) return "mcap " + path + ": " + std::strerror(errno);
-  return start(file, path, profile, library);
+  const std::size_t slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+  std::string e = start(file, path, profile, library);
+  spill_dir_ = dir;
+  return e;
 }
 
 std::string McapWriter::openStream(std::FILE* file, const std::string& name, std::string_view profile,
@@ -43,7 +48,11 @@ std::string McapWriter::start(std::FILE* file, const std::string& name, std::str
   offset_ = 0;
   schemas_.clear();
   channels_.clear();
-  chunk_indexes_.clear();
+  closeIndexSpill();
+  spill_dir_.clear();
+  index_records_.clear();
+  index_records_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(options_.index_memory_bytes, 1u << 20)) + 1024);
+  index_spilled_bytes_ = chunk_count_ = first_chunk_time_ = last_chunk_time_ = 0;
   chunk_records_.clear();
   chunk_messages_ = written_messages_ = refused_ = lost_ = 0;
   uncompressed_bytes_ = compressed_bytes_ = 0;
@@ -189,12 +198,8 @@ void McapWriter::closeChunk() {
   }
   const std::string_view name = compressionName(compressor_->compression());
 
-  ChunkIndexEntry index{};
-  index.start_time = chunk_start_time_;
-  index.end_time = chunk_end_time_;
-  index.offset = offset_;
-  index.compressed_size = compressed->size();
-  index.uncompressed_size = chunk_records_.size();
+  const std::uint64_t chunk_offset = offset_;
+  const std::uint64_t compressed_size = compressed->size(), uncompressed_size = chunk_records_.size();
   // The Chunk record: its fields, then the (compressed) records themselves, written from the compressor's buffer.
   scratch_.clear();
   const std::uint64_t content = 8 + 8 + 8 + 4 + 4 + name.size() + 8 + compressed->size();
@@ -208,7 +213,7 @@ void McapWriter::closeChunk() {
   putU64(scratch_, compressed->size());
   writeScratch();
   writeBytes(compressed->data(), compressed->size());
-  index.length = kRecordPrefixSize + content;
+  const std::uint64_t chunk_length = kRecordPrefixSize + content;
   // Out of the process at every chunk, so a killed process loses at most the open chunk; flushed before the
   // message indexes, so that a failure after this point still leaves the chunk (and its messages) in the file.
   if (error_.empty() && std::fflush(file_) != 0) fail("write failed");
@@ -219,15 +224,25 @@ void McapWriter::closeChunk() {
   }
   for (Channel& c : channels_) c.messages += c.chunk_entries.size();
   written_messages_ += messages;
-  uncompressed_bytes_ += index.uncompressed_size;
-  compressed_bytes_ += index.compressed_size;
+  uncompressed_bytes_ += uncompressed_size;
+  compressed_bytes_ += compressed_size;
 
-  // One Message Index per channel with messages in the chunk, in channel order, right after the chunk.
+  // One Message Index per channel with messages in the chunk, in channel order, right after the chunk; the
+  // summary's Chunk Index record for the chunk, encoded beside them.
   scratch_.clear();
   const std::uint64_t indexes_start = offset_;
+  const std::size_t index_at = beginRecord(index_records_, kChunkIndex);
+  putU64(index_records_, chunk_start_time_);
+  putU64(index_records_, chunk_end_time_);
+  putU64(index_records_, chunk_offset);
+  putU64(index_records_, chunk_length);
+  const auto channels_in_chunk =
+      std::count_if(channels_.begin(), channels_.end(), [](const Channel& c) { return !c.chunk_entries.empty(); });
+  putU32(index_records_, static_cast<std::uint32_t>(channels_in_chunk * (2 + 8)));
   for (const Channel& c : channels_) {
     if (c.chunk_entries.empty()) continue;
-    index.message_index_offsets.emplace_back(c.id, indexes_start + scratch_.size());
+    putU16(index_records_, c.id);
+    putU64(index_records_, indexes_start + scratch_.size());
     const std::size_t at = beginRecord(scratch_, kMessageIndex);
     putU16(scratch_, c.id);
     putU32(scratch_, static_cast<std::uint32_t>(c.chunk_entries.size() * 16));
@@ -237,15 +252,50 @@ void McapWriter::closeChunk() {
     }
     endRecord(scratch_, at);
   }
-  index.message_index_length = scratch_.size();
+  putU64(index_records_, scratch_.size());  // message_index_length
+  putString(index_records_, name);
+  putU64(index_records_, compressed_size);
+  putU64(index_records_, uncompressed_size);
+  endRecord(index_records_, index_at);
+  if (chunk_count_ == 0 || chunk_start_time_ < first_chunk_time_) first_chunk_time_ = chunk_start_time_;
+  if (chunk_count_ == 0 || chunk_end_time_ > last_chunk_time_) last_chunk_time_ = chunk_end_time_;
+  ++chunk_count_;
   writeScratch();
   if (error_.empty() && std::fflush(file_) != 0) fail("write failed");
   if (error_.empty() && options_.sync_chunks) {
     const int fd = fileno(file_);
     if (fd >= 0 && ::fdatasync(fd) != 0 && errno != EINVAL) fail("fdatasync failed");
   }
-  chunk_indexes_.push_back(std::move(index));
+  if (error_.empty() && index_records_.size() > options_.index_memory_bytes) spillIndex();
   discard();
+}
+
+// The Chunk Index records so far to the temporary file (created at the first spill), so that the memory they take
+// stays bounded however long the log runs. A failed spill write stops the log like a failed log write: the file
+// keeps its chunks (pat-log recover rebuilds their indexes).
+void McapWriter::spillIndex() {
+  if (index_spill_ == nullptr) {
+    if (!spill_dir_.empty()) {
+      const int fd = ::open(spill_dir_.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+      if (fd >= 0) {
+        index_spill_ = ::fdopen(fd, "w+b");
+        if (index_spill_ == nullptr) ::close(fd);
+      }
+    }
+    if (index_spill_ == nullptr) index_spill_ = std::tmpfile();
+    if (index_spill_ == nullptr) return;  // no temporary file anywhere: the records stay in memory
+  }
+  if (std::fwrite(index_records_.data(), 1, index_records_.size(), index_spill_) != index_records_.size()) {
+    fail("writing the chunk index to a temporary file failed");
+    return;
+  }
+  index_spilled_bytes_ += index_records_.size();
+  index_records_.clear();
+}
+
+void McapWriter::closeIndexSpill() {
+  if (index_spill_ != nullptr) std::fclose(index_spill_);
+  index_spill_ = nullptr;
 }
 
 std::string McapWriter::flush() {
@@ -257,6 +307,7 @@ std::string McapWriter::close() {
   if (file_ == nullptr) return error_;
   closeChunk();
   if (error_.empty()) writeSummary();
+  closeIndexSpill();
   if (std::fclose(file_) != 0 && error_.empty()) error_ = "mcap " + path_ + ": " + std::strerror(errno);
   file_ = nullptr;
   return error_;
@@ -293,33 +344,28 @@ void McapWriter::writeSummary() {
     }
   });
   group(kChunkIndex, [&] {
-    const std::string_view name = compressionName(compressor_->compression());
-    for (const ChunkIndexEntry& e : chunk_indexes_) {
-      scratch_.clear();
-      const std::size_t at = beginRecord(scratch_, kChunkIndex);
-      putU64(scratch_, e.start_time);
-      putU64(scratch_, e.end_time);
-      putU64(scratch_, e.offset);
-      putU64(scratch_, e.length);
-      putU32(scratch_, static_cast<std::uint32_t>(e.message_index_offsets.size() * (2 + 8)));
-      for (const auto& [channel, offset] : e.message_index_offsets) {
-        putU16(scratch_, channel);
-        putU64(scratch_, offset);
+    // The spilled records first (they are the older chunks), read back in blocks, then those still in memory.
+    if (index_spill_ != nullptr && index_spilled_bytes_ > 0) {
+      if (std::fflush(index_spill_) != 0 || std::fseek(index_spill_, 0, SEEK_SET) != 0) {
+        fail("reading the chunk index back from its temporary file failed");
+        return;
       }
-      putU64(scratch_, e.message_index_length);
-      putString(scratch_, name);
-      putU64(scratch_, e.compressed_size);
-      putU64(scratch_, e.uncompressed_size);
-      endRecord(scratch_, at);
-      writeScratch();
+      std::uint64_t copied = 0;
+      scratch_.resize(64u << 10);
+      while (copied < index_spilled_bytes_ && error_.empty()) {
+        const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(scratch_.size(), index_spilled_bytes_ - copied));
+        if (std::fread(scratch_.data(), 1, want, index_spill_) != want) {
+          fail("reading the chunk index back from its temporary file failed");
+          return;
+        }
+        writeBytes(scratch_.data(), want);
+        copied += want;
+      }
     }
+    writeBytes(index_records_.data(), index_records_.size());
   });
   group(kStatistics, [&] {
-    std::uint64_t first = 0, last = 0;
-    for (const ChunkIndexEntry& e : chunk_indexes_) {
-      if (&e == &chunk_indexes_.front() || e.start_time < first) first = e.start_time;
-      if (&e == &chunk_indexes_.front() || e.end_time > last) last = e.end_time;
-    }
+    const std::uint64_t first = first_chunk_time_, last = last_chunk_time_;
     const auto live_schemas = std::count_if(schemas_.begin(), schemas_.end(), [](const Schema& s) { return s.id != 0; });
     const auto live_channels =
         std::count_if(channels_.begin(), channels_.end(), [](const Channel& c) { return c.id != 0; });
@@ -330,7 +376,7 @@ void McapWriter::writeSummary() {
     putU32(scratch_, static_cast<std::uint32_t>(live_channels));
     putU32(scratch_, 0);  // attachments
     putU32(scratch_, 0);  // metadata records
-    putU32(scratch_, static_cast<std::uint32_t>(chunk_indexes_.size()));
+    putU32(scratch_, static_cast<std::uint32_t>(chunk_count_));
     putU64(scratch_, first);
     putU64(scratch_, last);
     // Map<uint16, uint64>: byte length, then the entries.

@@ -16,11 +16,12 @@
 //
 // Memory, fixed: the open chunk's records (chunk_bytes plus a 64 KiB margin, reserved at open), the compressor's
 // output buffer (zstd's bound of the largest chunk) and its context (0.58 MB at level 1), the open chunk's message
-// index entries (16 bytes per message). Growing: one Chunk Index entry per closed chunk until close() writes the
-// summary: 80 bytes plus 16 per channel in the chunk (240 with pat-sim's 9 channels, 208 with pat-firmware's 7),
-// and the vector's spare capacity. Per hour, with the default 1 MiB / 0.5 s chunks: pat-sim's log (3.5 MB/s of
-// records, 3.35 chunks/s) about 12,000 chunks, 2.9 MB of memory and 2.0 MB of summary in the file; pat-firmware's
-// (2.7 MB/s, 2.56 chunks/s) about 9,200 chunks, 1.9 MB and 1.4 MB.
+// index entries (16 bytes per message), and the summary's Chunk Index records, one per closed chunk (about 150
+// bytes with pat-firmware's 7 channels), encoded as they close: up to index_memory_bytes (64 KiB) in memory, the
+// rest spilled to an unlinked temporary file beside the log (O_TMPFILE; else tmpfile()) that close() copies into
+// the summary. So the memory does not grow with the log's length (an hour of pat-firmware's log is about 9,500
+// chunks, 1.4 MB of Chunk Index records, which were once held in memory and made the writer grow 2.5 MB an hour;
+// the one-hour soak, docs/results/soak-1h). The file is byte for byte the same whether the index spilled or not.
 //
 // Not for the control tick: it allocates, compresses and writes a file. Errors: open() returns a sentence. A
 // failed write (e.g. ENOSPC) stops the log: error() says why, the messages of a chunk that did not reach the file
@@ -47,6 +48,8 @@ struct McapWriterOptions {
   int zstd_level = mcap::kDefaultZstdLevel;
   // fdatasync after every chunk: what reached the writer survives a power loss, not only a killed process.
   bool sync_chunks = false;
+  // The summary's Chunk Index records kept in memory before they spill to a temporary file (0: spill each one).
+  std::uint64_t index_memory_bytes = 64u << 10;
 };
 // The ranges the configuration files and command lines accept: a chunk of at least 4 KiB (smaller ones cost more
 // index than they save in seeking), at most 64 MiB (the writer's memory); at least 10 ms, at most 1 s of log
@@ -106,10 +109,12 @@ class McapWriter {
   [[nodiscard]] std::uint64_t messageCount() const { return written_messages_ + chunk_messages_; }
   [[nodiscard]] std::uint64_t refusedMessages() const { return refused_; }
   [[nodiscard]] std::uint64_t lostMessages() const { return lost_; }
-  [[nodiscard]] std::uint64_t chunkCount() const { return chunk_indexes_.size(); }
+  [[nodiscard]] std::uint64_t chunkCount() const { return chunk_count_; }
   [[nodiscard]] std::uint64_t bytesWritten() const { return offset_; }
   [[nodiscard]] std::uint64_t uncompressedChunkBytes() const { return uncompressed_bytes_; }
   [[nodiscard]] std::uint64_t compressedChunkBytes() const { return compressed_bytes_; }
+  // Chunk Index bytes moved to the temporary file so far (tests).
+  [[nodiscard]] std::uint64_t spilledIndexBytes() const { return index_spilled_bytes_; }
   // Empty while every write succeeded.
   [[nodiscard]] const std::string& error() const { return error_; }
 
@@ -126,10 +131,6 @@ class McapWriter {
     std::uint32_t next_sequence = 0;
     std::vector<std::pair<std::uint64_t, std::uint64_t>> chunk_entries;  // (log time, offset) in the open chunk
   };
-  struct ChunkIndexEntry {
-    std::uint64_t start_time, end_time, offset, length, message_index_length, compressed_size, uncompressed_size;
-    std::vector<std::pair<std::uint16_t, std::uint64_t>> message_index_offsets;
-  };
 
   std::string start(std::FILE* file, const std::string& name, std::string_view profile, std::string_view library);
   void closeChunk();
@@ -138,6 +139,8 @@ class McapWriter {
   void writeSchemaRecord(const Schema& s);
   void writeChannelRecord(const Channel& c);
   void writeSummary();
+  void spillIndex();
+  void closeIndexSpill();
   void writeBytes(const void* data, std::size_t size);
   void writeScratch() { writeBytes(scratch_.data(), scratch_.size()); }
   void fail(const std::string& what);
@@ -153,7 +156,11 @@ class McapWriter {
   std::uint32_t crc_state_ = 0;  // running CRC over the data section or the summary (whichever is being written)
   std::vector<Schema> schemas_;    // by id - 1; id 0 = unused slot
   std::vector<Channel> channels_;  // by id - 1; id 0 = unused slot
-  std::vector<ChunkIndexEntry> chunk_indexes_;
+  std::string spill_dir_;          // where the index spill file goes (the log's directory; empty: tmpfile())
+  std::string index_records_;      // encoded Chunk Index records not yet spilled
+  std::FILE* index_spill_ = nullptr;
+  std::uint64_t index_spilled_bytes_ = 0;
+  std::uint64_t chunk_count_ = 0, first_chunk_time_ = 0, last_chunk_time_ = 0;
   std::uint64_t chunk_start_time_ = 0, chunk_end_time_ = 0, chunk_messages_ = 0;
   std::uint64_t written_messages_ = 0, refused_ = 0, lost_ = 0;
   std::uint64_t uncompressed_bytes_ = 0, compressed_bytes_ = 0;

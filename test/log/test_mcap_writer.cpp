@@ -174,6 +174,46 @@ TEST(McapWriter, ChunksCloseAtTheirSizeOrTheirDurationWhicheverComesFirst) {
   }
 }
 
+// The summary's Chunk Index records spill to a temporary file beyond index_memory_bytes (the writer's memory stays
+// bounded however long a log runs): the file is byte for byte the one written with them all in memory, whether
+// they spill at every chunk, every few chunks, or (a stream the caller opened) to tmpfile().
+TEST(McapWriter, TheChunkIndexSpillsToATemporaryFileAndTheLogIsTheSame) {
+  const auto write = [](std::uint64_t index_memory_bytes, bool stream, std::uint64_t& spilled) {
+    const std::string path = tempPath("spill.mcap");
+    McapWriterOptions o;
+    o.chunk_bytes = 3000;
+    o.chunk_duration_ns = 250'000'000;
+    o.index_memory_bytes = index_memory_bytes;
+    McapWriter w(o);
+    if (stream) {
+      EXPECT_EQ(w.openStream(std::fopen(path.c_str(), "wb"), path), "");
+    } else {
+      EXPECT_EQ(w.open(path), "");
+    }
+    writeSyntheticLog(w, 3.0, 7);
+    EXPECT_EQ(w.close(), "");
+    spilled = w.spilledIndexBytes();
+    std::vector<unsigned char> bytes = readFileBytes(path);
+    std::filesystem::remove(path);
+    return bytes;
+  };
+  std::uint64_t spilled = 0;
+  const std::vector<unsigned char> in_memory = write(std::uint64_t{1} << 30, false, spilled);
+  EXPECT_EQ(spilled, 0u);
+  ParsedMcap f;
+  const auto errors = checkMcapLayout(in_memory, f);
+  ASSERT_TRUE(errors.empty()) << join(errors);
+  ASSERT_GT(f.chunks.size(), 20u);
+  for (const std::uint64_t memory : {std::uint64_t{0}, std::uint64_t{500}}) {
+    for (const bool stream : {false, true}) {
+      SCOPED_TRACE("index_memory_bytes " + std::to_string(memory) + (stream ? ", a stream" : ", a path"));
+      const std::vector<unsigned char> spilled_log = write(memory, stream, spilled);
+      EXPECT_GT(spilled, 0u);
+      EXPECT_TRUE(spilled_log == in_memory) << "the log differs (" << spilled_log.size() << " vs " << in_memory.size() << " bytes)";
+    }
+  }
+}
+
 TEST(McapWriter, KeepsGivenIdsAndSequenceNumbers) {
   const std::string path = tempPath("ids.mcap");
   McapWriter w;

@@ -253,10 +253,18 @@ void PatRobot::readSensors(std::int64_t now_ns) {
   const std::int64_t wait_us = static_cast<std::int64_t>(config_.lockstep_timeout_ms) * 1000;
   const std::int64_t imu_stale_ns = static_cast<std::int64_t>(config_.imu_stale_ms) * 1'000'000;
   const std::int64_t mocap_stale_ns = static_cast<std::int64_t>(config_.mocap_stale_ms) * 1'000'000;
+  // The wait is bounded as a whole (lockstep_timeout_ms of this thread's clock) and ends on a port error: a
+  // pseudo-terminal whose simulator died polls readable (hang-up) for ever while reading nothing, and the tick's
+  // own time does not advance to make the stream stale, so without both the tick would spin at the control
+  // thread's priority and never see SIGTERM.
+  const std::int64_t wait_end_ns = hal::rt::MonotonicClock::nowNs() + wait_us * 1000;
+  const auto wait_left_us = [wait_end_ns] { return (wait_end_ns - hal::rt::MonotonicClock::nowNs()) / 1000; };
   record_.imu_fresh = false;
   if (wait && imu_.sampleAgeNs(now_ns) <= imu_stale_ns) {
-    while (imu_.packets() < lockstep_->syncs() && imu_.waitReadable(wait_us)) {
-      if (imu_.poll(now_ns, sensors_.imu) == hal::imu::ImuPollStatus::kNewSample) record_.imu_fresh = true;
+    while (imu_.packets() < lockstep_->syncs() && wait_left_us() > 0 && imu_.waitReadable(wait_left_us())) {
+      const hal::imu::ImuPollStatus st = imu_.poll(now_ns, sensors_.imu);
+      if (st == hal::imu::ImuPollStatus::kNewSample) record_.imu_fresh = true;
+      if (st == hal::imu::ImuPollStatus::kPortError) break;
     }
   } else if (imu_.poll(now_ns, sensors_.imu) == hal::imu::ImuPollStatus::kNewSample) {
     record_.imu_fresh = true;
@@ -264,8 +272,10 @@ void PatRobot::readSensors(std::int64_t now_ns) {
   record_.mocap_fresh = false;
   if (wait && mocap_.sampleAgeNs(now_ns) <= mocap_stale_ns) {
     const auto received = [this] { return mocap_.receiver().accepted() + mocap_.receiver().rejected(); };
-    while (received() < lockstep_->syncs() && mocap_.waitReadable(wait_us)) {
-      if (mocap_.poll(now_ns, sensors_.mocap) == hal::mocap::MocapPollStatus::kNewSample) record_.mocap_fresh = true;
+    while (received() < lockstep_->syncs() && wait_left_us() > 0 && mocap_.waitReadable(wait_left_us())) {
+      const hal::mocap::MocapPollStatus st = mocap_.poll(now_ns, sensors_.mocap);
+      if (st == hal::mocap::MocapPollStatus::kNewSample) record_.mocap_fresh = true;
+      if (st == hal::mocap::MocapPollStatus::kSocketError) break;
     }
   } else if (mocap_.poll(now_ns, sensors_.mocap) == hal::mocap::MocapPollStatus::kNewSample) {
     record_.mocap_fresh = true;

@@ -2,7 +2,7 @@
 foreach(scenario stepping push-baseline push-proposed push-no-avoidance missing-motor sigterm stale-motor stale-imu
         stale-mocap bad-frames late-replies imu-checksum imu-frozen mocap-nan config-errors mcap-log mcap-log-full-disk
         all-motors-silent motor-error-code bus-off can-closed joint-full-scale imu-nan encoder-slip torque-limit
-        imu-accel-bias overrun bus-off-retry can-closed-sigterm joint-velocity-implausible live-view)
+        imu-accel-bias overrun bus-off-retry can-closed-sigterm joint-velocity-implausible live-view simulator-killed)
   add_test(NAME Hil.${scenario}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_scenarios.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${scenario})
   set_tests_properties(Hil.${scenario} PROPERTIES LABELS "hil" TIMEOUT 300)

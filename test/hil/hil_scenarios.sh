@@ -7,7 +7,7 @@
 #            stale-motor | stale-imu | stale-mocap | bad-frames | late-replies | imu-checksum | imu-frozen |
 #            mocap-nan | config-errors | mcap-log | mcap-log-full-disk | all-motors-silent | motor-error-code | bus-off | can-closed |
 #            joint-full-scale | imu-nan | encoder-slip | torque-limit | imu-accel-bias | overrun | bus-off-retry |
-#            can-closed-sigterm | joint-velocity-implausible | live-view
+#            can-closed-sigterm | joint-velocity-implausible | live-view | simulator-killed
 # Each scenario prints what it checks and exits non-zero on the first failed check.
 set -uo pipefail
 build=$1 src=$2 scenario=$3
@@ -636,6 +636,30 @@ case $scenario in
     check "RSS of pat-firmware: $rss_before KiB at STEP, at most $rss_max KiB with the clients, $rss_after KiB after them"
     node "$src/tools/replay/same_schemas.mjs" "$work/advertised.json" "$work/fw.mcap" || fail "live and logged schemas differ"
     check "the live view advertised the log's channels with the log's schemas"
+    ;;
+  simulator-killed)
+    # pat-sim hil killed (SIGKILL) while the robot steps in lockstep: its ends of the CAN socket and of the IMU
+    # pseudo-terminal vanish mid-tick. The firmware must notice (a stop with a reason) and still obey SIGTERM: a
+    # pseudo-terminal with no writer polls readable for ever, and a sensor wait that is not bounded as a whole
+    # spun the control thread at its real-time priority (found by the soak: pat-firmware still running 9 s after
+    # SIGTERM).
+    make_configs 500 "$src/sim_host/config/pat.cfg"
+    start --duration 60
+    for _ in $(seq 400); do grep -q "HOLD -> STEP" "$work/fw.out" && break; sleep 0.05; done
+    grep -q "HOLD -> STEP" "$work/fw.out" || fail "never reached STEP"
+    sleep 0.5
+    kill -KILL "$sim_pid"; wait "$sim_pid" 2>/dev/null
+    for _ in $(seq 100); do grep -q "STEP -> DAMPING" "$work/fw.out" && break; sleep 0.05; done
+    line=$(grep -m 1 "lifecycle: .*STEP -> DAMPING (" "$work/fw.out") || fail "no stop after the simulator died: $(grep lifecycle: "$work/fw.out" | tail -n 2)"
+    check "the simulator killed in STEP: $line"
+    kill -TERM "$fw_pid"
+    for _ in $(seq 100); do kill -0 "$fw_pid" 2>/dev/null || break; sleep 0.05; done
+    kill -0 "$fw_pid" 2>/dev/null && fail "pat-firmware still running 5 s after SIGTERM ($(ps -o stat= -p "$fw_pid"))"
+    wait "$fw_pid"; fw_rc=$?; fw_pid=""
+    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
+    grep -q "^pat-firmware: signal 15, stopped; final status:" "$work/fw.out" || fail "no final status after SIGTERM"
+    check "SIGTERM after the simulator died: pat-firmware exited 0 within 5 s, final state $(sed -n 's/^state: //p' "$work/fw.out" | tail -n 1)"
+    grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "the control thread allocated after start-up"
     ;;
   config-errors)
     base=$src/firmware/app/config/pat-robot-hil.cfg

@@ -7,3 +7,6 @@ foreach(scenario stepping push-baseline push-proposed push-no-avoidance missing-
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_scenarios.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${scenario})
   set_tests_properties(Hil.${scenario} PROPERTIES LABELS "hil" TIMEOUT 300)
 endforeach()
+# The soak's short version (make soak is the hour): scripts/soak.sh for 20 s of stepping with the log and a live client.
+add_test(NAME Hil.soak-short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_short.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Hil.soak-short PROPERTIES LABELS "hil" TIMEOUT 180)

@@ -3,7 +3,7 @@
 // the two windows; the hour between is not read), and their percentiles.
 // Usage: node soak_timing.mjs LOG.mcap STEP_TICK END_TICK [WINDOW_S]
 //   STEP_TICK: the tick of HOLD -> STEP; END_TICK: the tick STEP ended at (pat-firmware's lifecycle lines).
-// Prints, per window, "window <first|last>: ticks A..B (N messages): total_us p50 X p99 Y max Z; control_us p99 W;
+// Prints, per window, "window <first|last> (W s of STEP): ticks A..B (N messages): total_us p50 X p99 Y max Z; control_us p99 W;
 // wake_latency_us p99 V; overruns K" and exits 0; 1 when a window holds no /timing message.
 import { open } from "node:fs/promises";
 import { McapIndexedReader } from "@mcap/core";
@@ -15,7 +15,10 @@ if (!file || !stepArg || !endArg) {
   process.exit(2);
 }
 const stepTick = BigInt(stepArg), endTick = BigInt(endArg);
-const windowTicks = BigInt(Math.round(Number(windowArg ?? 60) / 0.002));
+// A run shorter than three windows (the soak's short version) gets windows of a third of its STEP each.
+const stepTicks = BigInt(endArg) - BigInt(stepArg) + 1n;
+let windowTicks = BigInt(Math.round(Number(windowArg ?? 60) / 0.002));
+if (windowTicks * 3n > stepTicks) windowTicks = stepTicks / 3n;
 const handle = await open(file, "r");
 const { size } = await handle.stat();
 const readable = {
@@ -57,7 +60,7 @@ async function windowStats(name, fromTick, toTick) {
   for (const k of Object.keys(values)) values[k].sort((a, b) => a - b);
   const f = (x) => x.toFixed(1);
   const s = values.total_us;
-  console.log(`window ${name}: ticks ${lo}..${hi} (${n} messages): total_us p50 ${f(percentile(s, 0.5))} ` +
+  console.log(`window ${name} (${(Number(windowTicks) * 0.002).toFixed(1)} s of STEP): ticks ${lo}..${hi} (${n} messages): total_us p50 ${f(percentile(s, 0.5))} ` +
               `p99 ${f(percentile(s, 0.99))} max ${f(s[s.length - 1])}; control_us p99 ${f(percentile(values.control_us, 0.99))}; ` +
               `wake_latency_us p99 ${f(percentile(values.wake_latency_us, 0.99))}; overruns ${overruns}`);
 }

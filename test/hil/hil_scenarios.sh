@@ -638,28 +638,31 @@ case $scenario in
     check "the live view advertised the log's channels with the log's schemas"
     ;;
   simulator-killed)
-    # pat-sim hil killed (SIGKILL) while the robot steps in lockstep: its ends of the CAN socket and of the IMU
-    # pseudo-terminal vanish mid-tick. The firmware must notice (a stop with a reason) and still obey SIGTERM: a
-    # pseudo-terminal with no writer polls readable for ever, and a sensor wait that is not bounded as a whole
-    # spun the control thread at its real-time priority (found by the soak: pat-firmware still running 9 s after
-    # SIGTERM).
+    # pat-sim hil ended (SIGTERM, as when a soak is stopped) while the robot steps in lockstep, three times at
+    # different moments: its ends of the CAN socket and of the IMU pseudo-terminal vanish mid-tick. The firmware
+    # must notice (a stop with a reason) and still obey SIGTERM: a pseudo-terminal with no writer polls readable
+    # for ever, and a sensor wait that was not bounded as a whole spun the control thread at its real-time priority
+    # (found by the soak: pat-firmware still running 9 s after SIGTERM; that firmware hung in 2 of 3 such runs).
     make_configs 500 "$src/sim_host/config/pat.cfg"
-    start --duration 60
-    for _ in $(seq 400); do grep -q "HOLD -> STEP" "$work/fw.out" && break; sleep 0.05; done
-    grep -q "HOLD -> STEP" "$work/fw.out" || fail "never reached STEP"
-    sleep 0.5
-    kill -KILL "$sim_pid"; wait "$sim_pid" 2>/dev/null
-    for _ in $(seq 100); do grep -q "STEP -> DAMPING" "$work/fw.out" && break; sleep 0.05; done
-    line=$(grep -m 1 "lifecycle: .*STEP -> DAMPING (" "$work/fw.out") || fail "no stop after the simulator died: $(grep lifecycle: "$work/fw.out" | tail -n 2)"
-    check "the simulator killed in STEP: $line"
-    kill -TERM "$fw_pid"
-    for _ in $(seq 100); do kill -0 "$fw_pid" 2>/dev/null || break; sleep 0.05; done
-    kill -0 "$fw_pid" 2>/dev/null && fail "pat-firmware still running 5 s after SIGTERM ($(ps -o stat= -p "$fw_pid"))"
-    wait "$fw_pid"; fw_rc=$?; fw_pid=""
-    [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
-    grep -q "^pat-firmware: signal 15, stopped; final status:" "$work/fw.out" || fail "no final status after SIGTERM"
-    check "SIGTERM after the simulator died: pat-firmware exited 0 within 5 s, final state $(sed -n 's/^state: //p' "$work/fw.out" | tail -n 1)"
-    grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "the control thread allocated after start-up"
+    for round in 1 2 3; do
+      start --duration 60
+      for _ in $(seq 400); do grep -q "HOLD -> STEP" "$work/fw.out" && break; sleep 0.05; done
+      grep -q "HOLD -> STEP" "$work/fw.out" || fail "round $round: never reached STEP"
+      sleep "0.$(( 2 + 2 * round ))"
+      kill -TERM "$sim_pid"; wait "$sim_pid" 2>/dev/null
+      for _ in $(seq 100); do grep -q "STEP -> DAMPING" "$work/fw.out" && break; sleep 0.05; done
+      line=$(grep -m 1 "lifecycle: .*STEP -> DAMPING (" "$work/fw.out") ||
+        fail "round $round: no stop within 5 s after the simulator ended: $(grep lifecycle: "$work/fw.out" | tail -n 1)"
+      kill -TERM "$fw_pid"
+      for _ in $(seq 100); do kill -0 "$fw_pid" 2>/dev/null || break; sleep 0.05; done
+      kill -0 "$fw_pid" 2>/dev/null && fail "round $round: pat-firmware still running 5 s after SIGTERM ($(ps -o stat= -p "$fw_pid"))"
+      wait "$fw_pid"; fw_rc=$?; fw_pid=""
+      [ "$fw_rc" -eq 0 ] || fail "round $round: pat-firmware exited $fw_rc after SIGTERM"
+      grep -q "^pat-firmware: signal 15, stopped; final status:" "$work/fw.out" || fail "round $round: no final status after SIGTERM"
+      grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "round $round: the control thread allocated after start-up"
+      check "round $round: the simulator ended in STEP: $line; SIGTERM: exit 0 within 5 s, final state $(sed -n 's/^state: //p' "$work/fw.out" | tail -n 1)"
+      rm -f "$work/can0" "$work/imu" "$work/operator.sock"
+    done
     ;;
   config-errors)
     base=$src/firmware/app/config/pat-robot-hil.cfg

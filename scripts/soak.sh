@@ -6,8 +6,9 @@
 # STATUS_EVERY s of wall time), its final status, its log; the RSS from /proc/<pid>/status.
 #   scripts/soak.sh <build-dir> <out-dir>          (make soak; SOAK_SECONDS=120 make soak for a two-minute try)
 # Writes into <out-dir>: soak.txt (the figures, also printed), rss.csv, status/*.txt, fw.out, sim.out, client.out,
-# client.json, timing.txt, pat-log-info.txt, robot.cfg; the log itself (fw.mcap) is removed at the end unless
-# KEEP_LOG=1 (an hour is about 2.5 GB).
+# client.json, timing.txt, pat-log-info.txt, robot.cfg (rss.csv also has the machine's 1-minute load average);
+# with SOAK_PER_MINUTE=1 also timing_per_minute.csv (every minute's tick percentiles: the whole log is read); the
+# log itself (fw.mcap) is removed at the end unless KEEP_LOG=1 (an hour is about 1.9 GB).
 # Exit 0 when every criterion holds: RSS growth after the warm-up (WARMUP_S of wall time in STEP, default 60) at most
 # 1024 KiB, zero late MPC results, zero dropped log records, zero control-thread allocations, no log message lost,
 # the live client connected throughout with every message valid; tick p99 of the first and the last minute of STEP
@@ -66,13 +67,13 @@ client_pid=$!
 say "pat-firmware $fw_pid, live view $live, client $client_pid (rates $rates)"
 
 rss_kb() { sed -n 's/^VmRSS:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$fw_pid/status" 2>/dev/null; }
-echo "wall_s,tick,state,rss_kb" > "$out/rss.csv"
+echo "wall_s,tick,state,rss_kb,load1" > "$out/rss.csv"
 step_wall="" last_status=0 n=0
 while kill -0 "$sim_pid" 2>/dev/null; do
   now=$(( $(date +%s) - wall_start ))
   st=$("$ctl" --socket "$run/operator.sock" --timeout 1000 status 2>/dev/null)
   tick=$(echo "$st" | sed -n 's/^tick: //p'); state=$(echo "$st" | sed -n 's/^state: //p')
-  echo "$now,${tick:-},${state:-},$(rss_kb)" >> "$out/rss.csv"
+  echo "$now,${tick:-},${state:-},$(rss_kb),$(cut -d' ' -f1 /proc/loadavg)" >> "$out/rss.csv"
   [ "$state" = STEP ] && [ -z "$step_wall" ] && step_wall=$now
   if [ $(( now - last_status )) -ge "$status_every" ] || [ "$n" -eq 0 ]; then
     printf '%s' "$st" > "$out/status/$(printf '%05d' "$now").txt"; last_status=$now; n=$((n + 1))
@@ -82,7 +83,7 @@ done
 wait "$sim_pid"; sim_rc=$?; sim_pid=""
 wall_end=$(date +%s)
 final_rss=$(rss_kb)
-echo "$(( wall_end - wall_start )),,end,$final_rss" >> "$out/rss.csv"
+echo "$(( wall_end - wall_start )),,end,$final_rss,$(cut -d' ' -f1 /proc/loadavg)" >> "$out/rss.csv"
 "$ctl" --socket "$run/operator.sock" status > "$out/status/final.txt" 2>&1
 kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
 wait "$client_pid"; client_rc=$?; client_pid=""
@@ -101,7 +102,8 @@ start_rss=$(awk -F, 'NR > 1 && $3 == "STEP" { print $4; exit }' "$out/rss.csv")
 max_rss=$(awk -F, 'NR > 1 && $3 == "STEP" && $4 > m { m = $4 } END { print m }' "$out/rss.csv")
 [ -n "$warm_rss" ] || warm_rss=$start_rss
 growth=$(( end_rss - warm_rss ))
-node "$src/tools/replay/soak_timing.mjs" "$out/fw.mcap" "$step_tick" "$end_tick" 60 > "$out/timing.txt" 2>&1 ||
+node "$src/tools/replay/soak_timing.mjs" "$out/fw.mcap" "$step_tick" "$end_tick" 60 \
+  ${SOAK_PER_MINUTE:+--per-minute "$out/timing_per_minute.csv"} > "$out/timing.txt" 2>&1 ||
   fail "soak_timing: $(cat "$out/timing.txt")"
 "$patlog" info "$out/fw.mcap" > "$out/pat-log-info.txt" 2>&1 || fail "pat-log info: $(cat "$out/pat-log-info.txt")"
 log_bytes=$(stat -c %s "$out/fw.mcap")

@@ -1,7 +1,7 @@
 // The soak's tick timing from pat-firmware's own MCAP log (scripts/soak.sh): the /timing messages (one per tick) of
 // the first and of the last minute of STEP, read through the log's indexes (@mcap/core's McapIndexedReader seeks to
 // the two windows; the hour between is not read), and their percentiles.
-// Usage: node soak_timing.mjs LOG.mcap STEP_TICK END_TICK [WINDOW_S]
+// Usage: node soak_timing.mjs LOG.mcap STEP_TICK END_TICK [WINDOW_S] [--per-minute FILE.csv]
 //   STEP_TICK: the tick of HOLD -> STEP; END_TICK: the tick STEP ended at (pat-firmware's lifecycle lines).
 // Prints, per window, "window <first|last> (W s of STEP): ticks A..B (N messages): total_us p50 X p99 Y max Z; control_us p99 W;
 // wake_latency_us p99 V; overruns K" and exits 0; 1 when a window holds no /timing message.
@@ -9,7 +9,11 @@ import { open } from "node:fs/promises";
 import { McapIndexedReader } from "@mcap/core";
 import { decompressHandlers } from "./src/mcap_decompress.js";
 
-const [file, stepArg, endArg, windowArg] = process.argv.slice(2);
+const argv = process.argv.slice(2);
+let perMinute = null;
+const pm = argv.indexOf("--per-minute");
+if (pm >= 0) { perMinute = argv[pm + 1]; argv.splice(pm, 2); }
+const [file, stepArg, endArg, windowArg] = argv;
 if (!file || !stepArg || !endArg) {
   console.error("usage: soak_timing.mjs LOG.mcap STEP_TICK END_TICK [WINDOW_S]");
   process.exit(2);
@@ -66,4 +70,29 @@ async function windowStats(name, fromTick, toTick) {
 }
 await windowStats("first", stepTick, stepTick + windowTicks - 1n);
 await windowStats("last", endTick - windowTicks + 1n, endTick);
+// --per-minute FILE: every minute of STEP (the whole log read), one CSV row each.
+if (perMinute) {
+  const rows = ["minute,ticks,total_us_p50,total_us_p99,total_us_max,control_us_p50,control_us_p99,control_us_max"];
+  const perTick = 30000n;
+  let current = -1n, total = [], control = [];
+  const flush = () => {
+    if (total.length === 0) return;
+    total.sort((a, b) => a - b); control.sort((a, b) => a - b);
+    rows.push([current, total.length, percentile(total, 0.5), percentile(total, 0.99), total[total.length - 1],
+               percentile(control, 0.5), percentile(control, 0.99), control[control.length - 1]].join(","));
+    total = []; control = [];
+  };
+  for await (const m of reader.readMessages({ topics: ["/timing"], startTime: timeOf(stepTick), endTime: timeOf(endTick) })) {
+    const t = JSON.parse(decoder.decode(m.data));
+    const tick = BigInt(t.tick);
+    if (tick < stepTick || tick > endTick) continue;
+    const minute = (tick - stepTick) / perTick;
+    if (minute !== current) { flush(); current = minute; }
+    total.push(t.total_us); control.push(t.control_us);
+  }
+  flush();
+  const { writeFile } = await import("node:fs/promises");
+  await writeFile(perMinute, rows.join("\n") + "\n");
+  console.log(`per minute: ${rows.length - 1} minutes in ${perMinute}`);
+}
 await handle.close();

@@ -3,9 +3,12 @@ foreach(scenario stepping push-baseline push-proposed push-no-avoidance missing-
         stale-mocap bad-frames late-replies imu-checksum imu-frozen mocap-nan config-errors mcap-log mcap-log-full-disk
         all-motors-silent motor-error-code bus-off can-closed joint-full-scale imu-nan encoder-slip torque-limit
         imu-accel-bias overrun bus-off-retry can-closed-sigterm joint-velocity-implausible walk-commands walk-course
-        gamepad-course
-        gamepad-release gamepad-unplug gamepad-silent gamepad-garbage gamepad-loss-damp)
+        gamepad-course gamepad-release gamepad-unplug gamepad-silent gamepad-garbage gamepad-loss-damp live-view
+        simulator-killed)
   add_test(NAME Hil.${scenario}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_scenarios.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${scenario})
   set_tests_properties(Hil.${scenario} PROPERTIES LABELS "hil" TIMEOUT 300)
 endforeach()
+# The soak's short version (make soak is the hour): scripts/soak.sh for 20 s of stepping with the log and a live client.
+add_test(NAME Hil.soak-short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_short.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Hil.soak-short PROPERTIES LABELS "hil" TIMEOUT 180)

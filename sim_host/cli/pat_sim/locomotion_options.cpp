@@ -26,6 +26,7 @@ void addLocomotionOptions(CLI::App& app, LocomotionCommandOptions& o) {
   app.add_flag("--steps", o.print_steps,
                "print one line per step (plans, footholds, capture point, margins; push runs: from the step before "
                "the push); --out also writes them as steps.csv");
+  addLiveViewOptions(app, o.live);
 }
 
 int runLocomotionCommand(const LocomotionCommandOptions& options) {
@@ -40,11 +41,20 @@ int runLocomotionCommand(const LocomotionCommandOptions& options) {
       throw UsageError(std::string("--log: ") + e.what());
     }
   }
+  // Listening before the run too: a port in use fails before the simulation.
+  std::unique_ptr<LiveView> live;
+  if (!options.live.listen.empty()) live = std::make_unique<LiveView>(options.live);
   LocomotionScenarioOptions run_options = lo;
   run_options.record_steps = options.print_steps || !options.out.empty();
   // Encoded tick by tick as the run goes: a long run needs no memory per tick for its log.
-  if (log) run_options.on_frame = [&log](const PatRunFrame& f) { log->record(f); };
+  if (log || live) {
+    run_options.on_frame = [&log, &live](const PatRunFrame& f) {
+      if (log) log->record(f);
+      if (live) live->frame(f);
+    };
+  }
   const LocomotionScenarioResult r = runLocomotionScenario(run_options);
+  if (live) live->stop();
   if (!options.out.empty()) {
     writeLocomotionOutputs(lo, r, options.out);
     writeStepReportCsv(r.steps, options.out + "/steps.csv");

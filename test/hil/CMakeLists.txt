@@ -9,6 +9,12 @@ foreach(scenario stepping push-baseline push-proposed push-no-avoidance missing-
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hil_scenarios.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${scenario})
   set_tests_properties(Hil.${scenario} PROPERTIES LABELS "hil" TIMEOUT 300)
 endforeach()
+# Under a sanitizer the firmware runs several times slower than on the robot, so the live view's wall-clock delivery
+# (every message at its rate, no record left behind) is checked in the Release build only; the sanitizer build
+# checks the same run for memory and undefined-behaviour errors (docs/testing.md, "What skips, where, and why").
+if(RMPWBC_SANITIZE OR RMPWBC_SANITIZE_THREAD)
+  set_tests_properties(Hil.live-view PROPERTIES ENVIRONMENT "RMPWBC_SANITIZER_BUILD=1")
+endif()
 # The soak's short version (make soak is the hour): scripts/soak.sh for 20 s of stepping with the log and a live client.
 add_test(NAME Hil.soak-short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_short.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Hil.soak-short PROPERTIES LABELS "hil" TIMEOUT 180)

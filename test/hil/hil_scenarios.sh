@@ -879,14 +879,21 @@ SCRIPT
     rss() { sed -n 's/^VmRSS:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$fw_pid/status" 2>/dev/null; }
     rss_before=$(rss)
     ( while kill -0 "$fw_pid" 2>/dev/null; do rss >> "$work/rss.txt"; sleep 0.2; done ) &
+    # Under a sanitizer (RMPWBC_SANITIZER_BUILD, test/hil/CMakeLists.txt) the rates, the watcher's gaps and the
+    # records not handed over are wall-clock properties of a program running several times slower: not checked.
+    rates=(--rates "/tf=50,/joint_states=50,/sensors=20,/base_state=20,/controller/status=50,/timing=10,/lifecycle=5")
+    handed_over=0
+    if [ -n "${RMPWBC_SANITIZER_BUILD:-}" ]; then
+      rates=(); handed_over='[0-9]*'
+      echo "sanitizer build: rates, gaps and records not handed over not checked (wall-clock properties; the Release build checks them)"
+    fi
     node "$src/tools/replay/check_live.mjs" "$url" --schemas-out "$work/advertised.json" --seconds 3 --min-count 2 \
       --bad all --max-clients 3 --stall-seconds 12 \
       --expect "/tf=foxglove.FrameTransforms,/joint_states=rmpwbc.JointStates,/sensors=rmpwbc.SensorFrame,/base_state=rmpwbc.BaseState,/controller/status=rmpwbc.ControllerStatus,/timing=rmpwbc.Timing,/lifecycle=rmpwbc.Lifecycle" \
-      --rates "/tf=50,/joint_states=50,/sensors=20,/base_state=20,/controller/status=50,/timing=10,/lifecycle=5" ||
-      fail "check_live"
+      "${rates[@]}" || fail "check_live"
     rss_after=$(rss)
     live=$("$ctl" --socket "$work/operator.sock" status 2>&1) || fail "pat-ctl status: $live"
-    echo "$live" | grep -q "^live: listening ws://127.0.0.1:[0-9]* (clients 0 of 3; connections [0-9]*, refused 3, disconnected [1-9][0-9]*; published [1-9][0-9]*, dropped [1-9][0-9]*; records not handed over 0)$" ||
+    echo "$live" | grep -q "^live: listening ws://127.0.0.1:[0-9]* (clients 0 of 3; connections [0-9]*, refused 3, disconnected [1-9][0-9]*; published [1-9][0-9]*, dropped [1-9][0-9]*; records not handed over $handed_over)$" ||
       fail "pat-ctl status: $(echo "$live" | grep '^live')"
     echo "$live" | grep -q "^live_closed [0-9]*: 127.0.0.1:[0-9]*: refused: too many clients (3 connected, at most 3)" ||
       fail "pat-ctl status does not list the refused client: $(echo "$live" | grep '^live')"

@@ -924,8 +924,13 @@ SCRIPT
     check "true state bit-identical to the in-process run while the clients came and went"
     rss_max=$(sort -n "$work/rss.txt" | tail -n 1)
     # Bounded: each client at most its queue (1 MiB) and the kernel's send buffer (256 KiB); 3 of them plus slack.
-    [ $(( rss_max - rss_before )) -le 6144 ] || fail "RSS grew from $rss_before KiB to $rss_max KiB with the clients"
-    check "RSS of pat-firmware: $rss_before KiB at STEP, at most $rss_max KiB with the clients, $rss_after KiB after them"
+    # Under ASan freed memory waits in its quarantine (and every allocation carries redzones): RSS says nothing there.
+    if [ -z "${RMPWBC_SANITIZER_BUILD:-}" ]; then
+      [ $(( rss_max - rss_before )) -le 6144 ] || fail "RSS grew from $rss_before KiB to $rss_max KiB with the clients"
+      check "RSS of pat-firmware: $rss_before KiB at STEP, at most $rss_max KiB with the clients, $rss_after KiB after them"
+    else
+      echo "sanitizer build: RSS bound not checked (the sanitizer's allocator keeps freed memory): $rss_before -> $rss_max KiB"
+    fi
     node "$src/tools/replay/same_schemas.mjs" "$work/advertised.json" "$work/fw.mcap" || fail "live and logged schemas differ"
     check "the live view advertised the log's channels with the log's schemas"
     ;;

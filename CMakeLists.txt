@@ -62,7 +62,11 @@ if(RMPWBC_SANITIZE)
   target_link_options(rmpwbc_options INTERFACE -fsanitize=address,undefined)
 endif()
 if(RMPWBC_SANITIZE_THREAD)
-  target_compile_options(rmpwbc_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  # -Wno-tsan: GCC warns (an error under -Werror) that ThreadSanitizer cannot see atomic_thread_fence, which Boost.Asio
+  # uses inside the live view's server (firmware/telemetry/). The tests under ThreadSanitizer do not run that server;
+  # its threads are checked by the Release and ASan builds' tests instead.
+  target_compile_options(rmpwbc_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer
+                                                  $<$<CXX_COMPILER_ID:GNU>:-Wno-tsan>)
   target_link_options(rmpwbc_options INTERFACE -fsanitize=thread)
 endif()
 

@@ -9,6 +9,18 @@
 
 namespace rmpwbc::hal::rt {
 
+namespace {
+// Read once at load time, in the main thread, before main() and before the control thread pins itself.
+const cpu_set_t g_start_affinity = [] {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (::sched_getaffinity(0, sizeof(set), &set) != 0) CPU_ZERO(&set);
+  return set;
+}();
+}  // namespace
+
+cpu_set_t startAffinity() { return g_start_affinity; }
+
 std::string leaveRealtimeScheduling(int avoid_cpu) {
   std::string problems;
   sched_param param{};
@@ -16,20 +28,12 @@ std::string leaveRealtimeScheduling(int avoid_cpu) {
   if (const int err = ::pthread_setschedparam(::pthread_self(), SCHED_OTHER, &param); err != 0) {
     problems += std::string("SCHED_OTHER: ") + std::strerror(err);
   }
-  const long cpus = ::sysconf(_SC_NPROCESSORS_CONF);
-  if (cpus > 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    for (long c = 0; c < cpus && c < CPU_SETSIZE; ++c) {
-      if (c != avoid_cpu || cpus == 1) CPU_SET(static_cast<std::size_t>(c), &set);
-    }
-    // The kernel keeps only the CPUs the process may use (cpusets); EINVAL if that leaves none: then every CPU.
-    int err = ::pthread_setaffinity_np(::pthread_self(), sizeof(set), &set);
-    if (err == EINVAL && avoid_cpu >= 0 && avoid_cpu < CPU_SETSIZE) {
-      CPU_SET(static_cast<std::size_t>(avoid_cpu), &set);
-      err = ::pthread_setaffinity_np(::pthread_self(), sizeof(set), &set);
-    }
-    if (err != 0) {
+  // The CPUs the process was started on (e.g. systemd's CPUAffinity=), taken before any thread pinned itself: a
+  // non-real-time thread stays inside them, only off the control thread's CPU.
+  cpu_set_t set = startAffinity();
+  if (avoid_cpu >= 0 && avoid_cpu < CPU_SETSIZE && CPU_COUNT(&set) > 1) CPU_CLR(static_cast<std::size_t>(avoid_cpu), &set);
+  if (CPU_COUNT(&set) > 0) {
+    if (const int err = ::pthread_setaffinity_np(::pthread_self(), sizeof(set), &set); err != 0) {
       if (!problems.empty()) problems += "; ";
       problems += std::string("CPU affinity: ") + std::strerror(err);
     }

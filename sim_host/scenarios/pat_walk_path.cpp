@@ -10,33 +10,14 @@
 #include <utility>
 #include <vector>
 
+#include "sim_host/plot/svg_text.hpp"
+
 namespace rmpwbc::sim {
 namespace {
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.5g", v);
-  return b;
-}
-
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
-  }
-  return o;
-}
-
-double tickStep(double span, int n) {
-  if (!(span > 0.0)) return 1.0;
-  const double raw = span / n;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  const double m = raw / p;
-  return (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
-}
+std::string num(double v) { return svg::number(v, 5); }
+using svg::escape;
+using svg::tickStep;
 
 std::string commandLabel(const WalkSetpoint& s) {
   char b[96];

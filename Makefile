@@ -31,10 +31,11 @@ SANITIZER_CXX ?= clang++-14
 # ThreadSanitizer runs over the tests that start threads: sweep and tuning workers of Pat and Mini Cheetah (of Pat's, one
 # TinyPushSweep test: the others share its fixture's threaded run, which each test process would repeat), parallel
 # ODE worlds, and pat-firmware's threads: the MPC thread with its lock-free rings in the closed loop
-# (test_mpc_worker), the SPSC ring and the lockstep transport across threads (test_process_transports).
+# (test_mpc_worker), the SPSC ring and the lockstep transport across threads (test_process_transports), the
+# non-real-time thread taking records and answering the operator (test_nonrealtime_service).
 TSAN_TESTS ?= test_push_sweep test_mc_collision_scenario test_mc_collision_tuning test_sim_world test_sim_stand \
-              test_mpc_worker test_teleop test_process_transports
-TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport|LatestValueMailbox
+              test_mpc_worker test_teleop test_process_transports test_nonrealtime_service
+TSAN_PATTERN ?= Thread|Parallel|MpcWorker|SpscRing|LockstepTransport|LatestValueMailbox|NonRealtimeService
 
 .PHONY: all deps configure build test bench demo debug-test tsan-test fuzz clean help collision-sweep collision-tune sweep hil walk-check \
         bench-firmware soak kernel-test package package-test deploy

@@ -12,7 +12,8 @@
 # Exit 0 when every criterion holds: RSS growth after the warm-up (WARMUP_S of wall time in STEP, default 60) at most
 # 1024 KiB, zero late MPC results, zero dropped log records, zero control-thread allocations, no log message lost,
 # the live client connected throughout with every message valid; tick p99 of the first and the last minute of STEP
-# is reported (not judged: on a shared machine it is indicative).
+# is reported (not judged: on a shared machine it is indicative). SOAK_CHECK_RSS=0 reports the RSS but does not judge
+# it (a sanitizer build: ASan's quarantine keeps freed memory, test/hil/soak_short.sh).
 set -uo pipefail
 build=${1:?usage: soak.sh <build-dir> <out-dir>} out=${2:?usage: soak.sh <build-dir> <out-dir>}
 src=$(cd "$(dirname "$0")/.." && pwd)
@@ -20,6 +21,7 @@ seconds=${SOAK_SECONDS:-3600}
 pace=${SOAK_PACE:-1}
 hold=${SOAK_HOLD:-10}
 warmup=${WARMUP_S:-60}
+check_rss=${SOAK_CHECK_RSS:-1}
 status_every=${STATUS_EVERY:-60}
 fw=$build/firmware/app/pat-firmware sim=$build/sim_host/pat-sim ctl=$build/firmware/app/pat-ctl
 patlog=$build/tools/pat_log/pat-log
@@ -101,7 +103,10 @@ end_rss=$(awk -F, 'NR > 1 && $3 == "STEP" { r = $4 } END { print r }' "$out/rss.
 start_rss=$(awk -F, 'NR > 1 && $3 == "STEP" { print $4; exit }' "$out/rss.csv")
 max_rss=$(awk -F, 'NR > 1 && $3 == "STEP" && $4 > m { m = $4 } END { print m }' "$out/rss.csv")
 [ -n "$warm_rss" ] || warm_rss=$start_rss
-growth=$(( end_rss - warm_rss ))
+# The samples come with `pat-ctl status`: none in STEP means the firmware did not answer, not that nothing grew.
+step_samples=$(awk -F, 'NR > 1 && $3 == "STEP" && $4 != ""' "$out/rss.csv" | wc -l)
+growth=none
+[ "$step_samples" -ge 2 ] && growth=$(( end_rss - warm_rss ))
 node "$src/tools/replay/soak_timing.mjs" "$out/fw.mcap" "$step_tick" "$end_tick" 60 \
   ${SOAK_PER_MINUTE:+--per-minute "$out/timing_per_minute.csv"} > "$out/timing.txt" 2>&1 ||
   fail "soak_timing: $(cat "$out/timing.txt")"
@@ -122,7 +127,7 @@ first_s=$(sed -n 's/^soak_client: first message at robot time \([0-9.]*\) s$/\1/
   echo "soak: STEP ticks $step_tick..$end_tick ($robot_s s of robot time stepping; $total_robot_s s in all); $end_line"
   echo "soak: pat-sim hil exit $sim_rc: $(grep -m 1 '^hil (lockstep)' "$out/sim.out")"
   echo "soak: pat-firmware exit $fw_rc after SIGTERM"
-  echo "soak: RSS of pat-firmware (KiB): STEP start $start_rss, after ${warmup} s warm-up $warm_rss, end $end_rss, max $max_rss; growth after warm-up $growth KiB"
+  echo "soak: RSS of pat-firmware (KiB): STEP start $start_rss, after ${warmup} s warm-up $warm_rss, end $end_rss, max $max_rss; growth after warm-up $growth KiB ($step_samples samples in STEP)"
   echo "soak: mpc_requests: $(get mpc_requests)"
   echo "soak: log_records: $(get log_records)"
   echo "soak: control_thread_allocations: $(get control_thread_allocations)"
@@ -143,7 +148,11 @@ check() { if eval "$1"; then echo "soak: ok: $2"; else echo "soak: FAIL: $2"; ok
   check '[ "$sim_rc" -eq 0 ]' "the robot stepped to the end (pat-sim hil exit 0)"
   check '[ "$fw_rc" -eq 0 ]' "pat-firmware exited 0 after SIGTERM"
   check 'echo "$end_line" | grep -q "STEP -> STOP (operator: stop)"' "STEP ended with the operator's stop"
-  check '[ "$growth" -le 1024 ]' "RSS growth after the warm-up $growth KiB <= 1024 KiB"
+  if [ "$check_rss" = 1 ]; then
+    check '[ "$step_samples" -ge 2 ] && [ "$growth" -le 1024 ]' "RSS growth after the warm-up $growth KiB <= 1024 KiB ($step_samples samples in STEP, at least 2)"
+  else
+    echo "soak: not checked: RSS growth (SOAK_CHECK_RSS=0: $growth KiB reported only)"
+  fi
   check 'get mpc_requests | grep -q "^[1-9][0-9]* (late 0)$"' "zero late MPC results"
   check 'get log_records | grep -q "(dropped 0)$"' "zero dropped log records"
   check '[ "$(get control_thread_allocations)" = 0 ]' "zero control-thread allocations"

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "firmware/app/gamepad_teleop.hpp"
@@ -19,6 +20,9 @@
 
 namespace rmpwbc::app {
 namespace {
+
+// Records taken per pass of the loop before it looks at the operator's socket again: 64 ticks (128 ms at 500 Hz).
+constexpr std::size_t kRecordsPerPass = 64;
 
 const char* yesNo(bool b) { return b ? "yes" : "no"; }
 
@@ -122,7 +126,7 @@ void NonRealtimeService::start() {
 
 void NonRealtimeService::stop() {
   if (running_.exchange(false) && thread_.joinable()) thread_.join();
-  drainRecords();
+  drainRecords(std::numeric_limits<std::size_t>::max());  // the control thread has stopped: all of them
   if (log_ != nullptr) {
     std::fclose(log_);
     log_ = nullptr;
@@ -147,9 +151,10 @@ ServiceCounters NonRealtimeService::counters() {
 
 void NonRealtimeService::loop() {
   char buffer[256];
+  bool behind = false;  // the last batch was full: more records wait, so look at the socket without sleeping
   while (running_.load()) {
     pollfd p{fd_, POLLIN, 0};
-    const int ready = ::poll(&p, 1, 5);
+    const int ready = ::poll(&p, 1, behind ? 0 : 5);
     if (ready > 0 && (p.revents & POLLIN) != 0) {
       sockaddr_un peer{};
       socklen_t peer_len = sizeof(peer);
@@ -162,7 +167,7 @@ void NonRealtimeService::loop() {
         ::sendto(fd_, reply.data(), reply.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer), peer_len);
       }
     }
-    drainRecords();
+    behind = drainRecords(kRecordsPerPass) == kRecordsPerPass;
   }
 }
 
@@ -177,7 +182,7 @@ void NonRealtimeService::handleRequest(const std::string& request, std::string& 
   }
   if (request.rfind("result ", 0) == 0) {
     const std::uint32_t n = static_cast<std::uint32_t>(std::strtoul(request.c_str() + 7, nullptr, 10));
-    drainRecords();
+    drainRecords(kRecordsPerPass);
     std::lock_guard<std::mutex> lock(mutex_);
     if (n == 0 || n >= next_sequence_) reply = "error: no command " + request.substr(7);
     else if (n > last_result_sequence_) reply = "pending";
@@ -201,9 +206,11 @@ void NonRealtimeService::handleRequest(const std::string& request, std::string& 
   reply = "queued " + std::to_string(message.sequence);
 }
 
-void NonRealtimeService::drainRecords() {
+std::size_t NonRealtimeService::drainRecords(std::size_t max_records) {
   TickLogRecord r;
-  while (records_.pop(r)) {
+  std::size_t taken = 0;
+  while (taken < max_records && records_.pop(r)) {
+    ++taken;
     std::lock_guard<std::mutex> lock(mutex_);
     ++counters_.records;
     tick_total_->record(r.total_ns);
@@ -252,6 +259,7 @@ void NonRealtimeService::drainRecords() {
       ++counters_.log_lines;
     }
   }
+  return taken;
 }
 
 std::string NonRealtimeService::statusText() {

@@ -58,7 +58,10 @@ class NonRealtimeService {
 
  private:
   void loop();
-  void drainRecords();
+  // Takes at most max_records from the ring (all of them when stopping); returns how many it took. The loop takes
+  // them in batches so that the operator's socket is answered even while the log cannot keep up with the ticks
+  // (the ring then fills and the control thread counts what it drops; the operator can still stop the robot).
+  std::size_t drainRecords(std::size_t max_records);
   void handleRequest(const std::string& request, std::string& reply);
   void writeLogHeader();
   void writeLogLine(const TickLogRecord& r);

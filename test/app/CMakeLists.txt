@@ -7,3 +7,5 @@ rmpwbc_add_test(test_mpc_worker SOURCES test_mpc_worker.cpp
 # Driving Pat (issue 26): the gamepad's meaning, who commands the velocity, the pad's reader thread on FIFOs, the
 # walk command's parsing and the lifecycle's answers.
 rmpwbc_add_test(test_teleop SOURCES test_teleop.cpp LIBS rmpwbc::app LABELS app)
+# The non-real-time thread answers the operator while the log is behind the ticks.
+rmpwbc_add_test(test_nonrealtime_service SOURCES test_nonrealtime_service.cpp LIBS rmpwbc::app LABELS app)

@@ -18,3 +18,6 @@ endif()
 # The soak's short version (make soak is the hour): scripts/soak.sh for 20 s of stepping with the log and a live client.
 add_test(NAME Hil.soak-short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_short.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Hil.soak-short PROPERTIES LABELS "hil" TIMEOUT 180)
+if(RMPWBC_SANITIZE OR RMPWBC_SANITIZE_THREAD)
+  set_tests_properties(Hil.soak-short PROPERTIES ENVIRONMENT "RMPWBC_SANITIZER_BUILD=1")
+endif()

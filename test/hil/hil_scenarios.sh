@@ -17,7 +17,11 @@ sim=$build/sim_host/pat-sim
 ctl=$build/firmware/app/pat-ctl
 work=$(mktemp -d /tmp/pat-hil-test.XXXXXX)
 fw_pid=""
-cleanup() { [ -n "$fw_pid" ] && kill -KILL "$fw_pid" 2>/dev/null; rm -rf "$work"; }
+cleanup() {
+  [ -n "${sampler_pid:-}" ] && kill "$sampler_pid" 2>/dev/null && wait "$sampler_pid" 2>/dev/null
+  [ -n "$fw_pid" ] && kill -KILL "$fw_pid" 2>/dev/null
+  rm -rf "$work"
+}
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; echo "--- pat-firmware output:"; cat "$work/fw.out" 2>/dev/null | tail -n 40; echo "--- pat-sim hil output:"; cat "$work/sim.out" 2>/dev/null; exit 1; }
 check() { echo "ok: $*"; }
@@ -868,7 +872,11 @@ SCRIPT
       fail "could not set log.path and live.max_clients"
     command -v node > /dev/null || fail "node not found: scripts/install-deps.sh installs it"
     "$sim" step --duration 40 --out "$work/inproc" > "$work/inproc.out" 2>&1 || fail "in-process pat-sim step: $(tail -n 3 "$work/inproc.out")"
-    start --duration 40 --pace 1
+    # Under a sanitizer (RMPWBC_SANITIZER_BUILD, test/hil/CMakeLists.txt) the firmware is several times slower: at
+    # half real time its non-real-time thread keeps up on two cores, so "no log record dropped" is still checked.
+    pace=1
+    [ -n "${RMPWBC_SANITIZER_BUILD:-}" ] && pace=0.5
+    start --duration 40 --pace "$pace"
     for _ in $(seq 200); do grep -q "live view .* on ws://" "$work/fw.out" && break; sleep 0.05; done
     url=$(sed -n 's#^pat-firmware: live view .* on \(ws://[0-9.]*:[0-9]*\),.*#\1#p' "$work/fw.out")
     [ -n "$url" ] || fail "pat-firmware printed no live view address"
@@ -879,13 +887,14 @@ SCRIPT
     rss() { sed -n 's/^VmRSS:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$fw_pid/status" 2>/dev/null; }
     rss_before=$(rss)
     ( while kill -0 "$fw_pid" 2>/dev/null; do rss >> "$work/rss.txt"; sleep 0.2; done ) &
+    sampler_pid=$!
     # Under a sanitizer (RMPWBC_SANITIZER_BUILD, test/hil/CMakeLists.txt) the rates, the watcher's gaps and the
     # records not handed over are wall-clock properties of a program running several times slower: not checked.
     rates=(--rates "/tf=50,/joint_states=50,/sensors=20,/base_state=20,/controller/status=50,/timing=10,/lifecycle=5")
     handed_over=0
     if [ -n "${RMPWBC_SANITIZER_BUILD:-}" ]; then
       rates=(); handed_over='[0-9]*'
-      echo "sanitizer build: rates, gaps and records not handed over not checked (wall-clock properties; the Release build checks them)"
+      echo "sanitizer build: paced at 0.5 of real time; rates, gaps and records not handed over not checked (wall-clock properties; the Release build checks them)"
     fi
     node "$src/tools/replay/check_live.mjs" "$url" --schemas-out "$work/advertised.json" --seconds 3 --min-count 2 \
       --bad all --max-clients 3 --stall-seconds 12 \

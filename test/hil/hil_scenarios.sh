@@ -130,7 +130,8 @@ pad_configs() {  # extra sed expressions for the robot configuration...
 # Runs the scenario's script for $1 s, then the checks every walking scenario shares: the firmware exited 0, the
 # lifecycle and the MPC as in the stepping test, no allocation on the control thread, no record dropped, and (while
 # the controller does not take the walking command) the true state bit-identical to the in-process `pat-sim step`;
-# once it does, for a pat-ctl-only script, bit-identical to the in-process `pat-sim walk --profile` of its commands.
+# once it does, bit-identical to the in-process `pat-sim walk --profile` of the same commands (pat-ctl's from the
+# script, a pad's from the tick log).
 walk_run() {  # $1: duration; the remaining arguments go to pat-sim hil
   local duration=$1; shift
   "$sim" step --duration "$duration" --out "$work/inproc" > "$work/inproc.out" 2>&1
@@ -158,17 +159,24 @@ walk_run() {  # $1: duration; the remaining arguments go to pat-sim hil
       same_trajectory "$work/inproc/step.csv" "$work/hil/hil.csv" || fail "the HIL trajectory differs from the in-process run"
       check "true state bit-identical to the in-process pat-sim step run (the controller does not take the command yet)"
     fi
-  elif ! grep -q " pad " "$work/script.txt" && grep -q "STEP -> STOP (operator: stop)" "$work/fw.out"; then
-    # The controller takes the command: the same commands as a `pat-sim walk --profile` course. A scripted action at
-    # t s after STEP reaches the controller on STEP tick + t / 0.002 + 1, as a course's setpoint at t reaches it in
-    # process (given after the tick that ends at t, taken on the next): each setpoint half a tick early, so that the
-    # time comparison cannot fall on the other side of the tick. `walk ... --for S` ends with a zero setpoint one tick
-    # after the S: the controller's shaper targets zero on the first tick past valid_until (the tick it took the
-    # command + S). `step` is a zero command.
-    walk_profile "$work/script.txt" > "$work/profile.csv"
+  elif grep -q "STEP -> STOP (operator: stop)" "$work/fw.out"; then
+    # The controller takes the command: the same commands as a `pat-sim walk --profile` course. For pat-ctl lines
+    # the course comes from the script: a scripted action at t s after STEP reaches the controller on STEP tick +
+    # t / 0.002 + 1, as a course's setpoint at t reaches it in process (given after the tick that ends at t, taken on
+    # the next): each setpoint half a tick early, so that the time comparison cannot fall on the other side of the
+    # tick. `walk ... --for S` ends with a zero setpoint one tick after the S: the controller's shaper targets zero
+    # on the first tick past valid_until (the tick it took the command + S). `step` is a zero command. With a pad in
+    # the script the course is what the firmware handed the controller, tick by tick (the tick log's cmd_*, printed
+    # exactly; their mapped values are checked at their ticks by the scenario): a request first handed on tick k
+    # reaches the in-process controller on the same tick when given at (k - STEP tick) x 0.002 - 0.001 s.
+    if grep -q " pad " "$work/script.txt"; then
+      pad_profile "$(step_tick)" > "$work/profile.csv"
+    else
+      walk_profile "$work/script.txt" > "$work/profile.csv"
+    fi
     "$sim" walk --duration "$duration" --profile "$work/profile.csv" --out "$work/inproc-walk" > "$work/inproc-walk.out" 2>&1
     same_trajectory "$work/inproc-walk/walk.csv" "$work/hil/hil.csv" || fail "the HIL trajectory differs from the in-process pat-sim walk run ($work/profile.csv)"
-    check "true state bit-identical to the in-process pat-sim walk --profile run of the same commands"
+    check "true state bit-identical to the in-process pat-sim walk --profile run of the same commands ($(( $(wc -l < "$work/profile.csv") - 2 )) setpoints)"
     # Not vacuous: the commands moved the robot (stepping in place stays within a few cm of its start).
     moved=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) c[$i] = i; next }
                      NR == 2 { x0 = $c["q_px"]; y0 = $c["q_py"] }
@@ -177,11 +185,16 @@ walk_run() {  # $1: duration; the remaining arguments go to pat-sim hil
     awk -v m="$moved" 'BEGIN { exit !(m > 0.15) }' || fail "the walking commands moved the base only $moved m"
     check "the commands walked the robot up to $moved m from its start"
   else
-    # Not yet for a pad's script: its requests taken from the tick log (cmd_*, exact) as a course gave the same true
-    # state for 816 rows of gamepad-course and then differed by 8e-10 m, 16 ticks after the stick went from forward
-    # to sideways; not understood, so not checked.
-    echo "note: the controller takes the walking command; no in-process pat-sim walk comparison for a pad's script"
+    # The run ended otherwise (the pad's loss damped the robot): a course cannot say that.
+    echo "note: the run did not end with the operator's stop; no in-process pat-sim walk comparison"
   fi
+}
+# The requests the firmware handed its controller after STEP (tick log cmd_*) as a pat-sim walk course: a row at
+# each change, at (tick - STEP tick) x 0.002 - 0.001 s (walk_run).
+pad_profile() {  # $1: the STEP tick
+  awk -F, -v step="$1" 'NR == 2 { for (i = 1; i <= NF; ++i) c[$i] = i; print "time_s,vx_mps,vy_mps,yaw_rate_radps"; print "0,0,0,0"; next }
+       NR > 2 && $1 > step { v = $c["cmd_vx"] "," $c["cmd_vy"] "," $c["cmd_wz"]
+                             if (v != last) { printf "%.4f,%s\n", ($1 - step) * 0.002 - 0.001, v; last = v } }' "$work/pat-firmware.csv"
 }
 # The pat-ctl lines of an operator script as a pat-sim walk course (walk_run).
 walk_profile() {  # $1: script

@@ -100,6 +100,10 @@ for _ in $(seq 100); do
   sleep 0.2
 done
 sinfo -h -o "%P %T %c" || { echo "FAILED: slurmctld did not answer"; exit 1; }
+# A node that never comes up would leave the jobs pending until the test's timeout: say why instead (slurmd's own
+# words, e.g. "No filesystem mounted on /sys/fs/cgroup" in a chroot without the cgroup mount).
+sinfo -h -o %T 2>/dev/null | grep -q idle ||
+  { echo "FAILED: the node did not come up within 20 s; slurmd said:"; tail -n 5 "$work/log/slurmd.out"; exit 1; }
 
 # A small sweep: 2 forces x 2 directions x 2 instants x 2 strategies = 16 trials in 4 lead-in groups.
 grid=(--forces 40:110:70 --directions 0:90:90 --instants T2,T3)

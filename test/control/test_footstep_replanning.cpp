@@ -65,11 +65,14 @@ TEST(FootstepReplanning, SteppingInPlaceKeepsOnePlanPerSwing) {
 // it and the robot falls two steps later; planned again when the velocity leaves the plan's pendulum, it lands
 // where the pushed robot needs it and recovers.
 TEST(FootstepReplanning, APushAtTheMidSwingPlanIsPlannedAgainAndRecovered) {
+  // 70 N: since TVR's pull toward the reference is saturated at 0.15 m (tvr.max_position_error), a 50 N push is
+  // recovered without replanning on one of these two seeds as well; from 70 N planning once falls on both.
+  constexpr double kForce = 70.0;
   const double threshold = rmpwbc::control::loadLocomotionConfig(patConfig()).tvr_replan_velocity_error;
   for (std::uint64_t seed : {101u, 102u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const LocomotionScenarioResult once = runPush(50.0, seed, 0.0);
-    const LocomotionScenarioResult again = runPush(50.0, seed, threshold);
+    const LocomotionScenarioResult once = runPush(kForce, seed, 0.0);
+    const LocomotionScenarioResult again = runPush(kForce, seed, threshold);
     const StepRecord* a = pushedSwing(once, 2.462);
     const StepRecord* b = pushedSwing(again, 2.462);
     ASSERT_NE(a, nullptr);
@@ -79,8 +82,8 @@ TEST(FootstepReplanning, APushAtTheMidSwingPlanIsPlannedAgainAndRecovered) {
     EXPECT_GE(b->plans, 2);
     EXPECT_GT(b->plan_time, 2.462);
     EXPECT_LT(b->landing_error, 0.03);  // the retargeted swing still lands on its footstep
-    // The replanned footstep is further toward the push (+y) than the one planned before it: by 0.048 m (seed 101)
-    // and 0.052 m (seed 102) with pat.cfg's threshold.
+    // The replanned footstep is further toward the push (+y) than the one planned before it: by 0.102 m (seed 101)
+    // and 0.100 m (seed 102) at 70 N with pat.cfg's threshold (pat-sim push --out: steps.csv, footstep_y_m).
     EXPECT_GT(b->footstep.y(), a->footstep.y() + 0.03);
     EXPECT_FALSE(once.success());
     EXPECT_TRUE(again.success());

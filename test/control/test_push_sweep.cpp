@@ -34,12 +34,14 @@ namespace gait = rmpwbc::gait;
 
 std::string patConfig() { return std::string(RMPWBC_SOURCE_DIR) + "/sim_host/config/pat.cfg"; }
 
-// 20 N is a nudge; 100 N backward-right in the right swing (with pat.cfg as tuned) is recovered by the proposed
-// strategy and not by the baseline (seed 1), so the two strategies part ways and the ratios are not trivially 1. The test does not depend on that.
+// 20 N is a nudge; 100 N toward the stance foot (90 deg) in the right swing (with pat.cfg as tuned) is recovered by
+// the proposed strategy and not by the baseline, which falls (seed 1), so the two strategies part ways and the ratios
+// are not trivially 1; TrialEqualsTheSinglePushScenarioWithTheSameSeed needs that fall. (Backward-right, 315 deg,
+// stopped telling the strategies apart when TVR's pull toward the reference was saturated at 0.15 m.)
 PushSweep tinySweep() {
   PushSweep s;
   s.forces = {20.0, 100.0};
-  s.directions_deg = {315.0};
+  s.directions_deg = {90.0};
   s.instants = {PushInstant::kT2};
   s.strategies = {PushStrategy::kBaseline, PushStrategy::kProposed};
   s.seeds = 1;
@@ -96,7 +98,7 @@ TEST_F(TinyPushSweep, PlanListsEveryTrialStrategyInnermost) {
     EXPECT_EQ(plan_->trials[i].strategy, expected[i].second);
     EXPECT_EQ(plan_->trials[i].push_time, t2);
     EXPECT_EQ(plan_->trials[i].seed, 1u);
-    EXPECT_EQ(plan_->trials[i].direction_deg, 315.0);
+    EXPECT_EQ(plan_->trials[i].direction_deg, 90.0);
   }
 }
 

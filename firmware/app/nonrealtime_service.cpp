@@ -182,7 +182,10 @@ void NonRealtimeService::handleRequest(const std::string& request, std::string& 
   }
   if (request.rfind("result ", 0) == 0) {
     const std::uint32_t n = static_cast<std::uint32_t>(std::strtoul(request.c_str() + 7, nullptr, 10));
-    drainRecords(kRecordsPerPass);
+    // The answer is about ticks that have run: every record already in the ring (at most its capacity, so the drain
+    // ends even when the ticks outrun it), not one pass's worth: behind the log, the tick that took the command
+    // may be hundreds of records back, and pat-sim hil asks once for `step`'s result.
+    drainRecords(RecordRing::capacity());
     std::lock_guard<std::mutex> lock(mutex_);
     if (n == 0 || n >= next_sequence_) reply = "error: no command " + request.substr(7);
     else if (n > last_result_sequence_) reply = "pending";

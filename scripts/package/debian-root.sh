@@ -8,7 +8,11 @@ cache="${RMPWBC_PACKAGE_CACHE:-$HOME/.cache/rmpwbc-package}"
 root="$cache/bookworm"
 if [ ! -x "$root/lib/systemd/systemd" ]; then
   mkdir -p "$cache"
-  mirror=$(sed -n 's/^URIs: *\(http[^ ]*debian\)$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -1)
+  # The mirror apt uses here: a deb822 .sources file or the one-line sources.list (a minimal root has only that one;
+  # a missing file must not end the script under pipefail).
+  mirror=$({ cat /etc/apt/sources.list.d/*.sources 2>/dev/null || true; } | sed -n 's/^URIs: *\(http[^ ]*debian\)$/\1/p' | head -1)
+  [ -n "$mirror" ] || mirror=$({ cat /etc/apt/sources.list 2>/dev/null || true; } |
+                              sed -n 's/^deb  *\(http[^ ]*debian\)  *bookworm .*/\1/p' | head -1)
   mirror=${mirror:-http://deb.debian.org/debian}
   echo "debian-root: debootstrap bookworm from $mirror into $root (once)" >&2
   rm -rf "$root.tmp"

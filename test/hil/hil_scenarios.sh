@@ -87,7 +87,7 @@ check_bus_damped() {  # damping, then one exit-motor-mode frame per motor and no
   line=$(grep "on the bus after the run" "$work/sim.out")
   damping=$(echo "$line" | sed -n 's/.*damping commands \([0-9]*\),.*/\1/p')
   [ "${damping:-0}" -ge "$least" ] || fail "too few damping commands on the bus (${damping:-none}, expected at least $least): $line"
-  echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+  grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" <<< "$line" || fail "motors not switched off: $line"
   check "damping ($damping commands) then one exit-motor-mode frame per motor, nothing after"
 }
 # The tick of the firmware's STEP entry plus the simulated seconds of the fault time.
@@ -143,7 +143,7 @@ walk_run() {  # $1: duration; the remaining arguments go to pat-sim hil
   cat "$work/sim.out"
   grep "^teleop:" "$work/fw.out"
   [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM (expected 0)"
-  [ "$walk_off_rc" -eq 1 ] && echo "$out" | grep -q "^walk: refused: walk is only accepted in STEP$" ||
+  [ "$walk_off_rc" -eq 1 ] && grep -q "^walk: refused: walk is only accepted in STEP$" <<< "$out" ||
     fail "pat-ctl walk in OFF: exit $walk_off_rc: $out"
   check "pat-ctl walk in OFF -> $out (exit 1)"
   grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "the control thread allocated after start-up"
@@ -307,7 +307,7 @@ case $scenario in
       fail "the firmware's MCAP log did not read back"
     check "pat-firmware's MCAP log read back by @mcap/core: 7 channels, one message each per tick, at least 2 s of STEP"
     info=$("$build/tools/pat_log/pat-log" info "$work/fw.mcap") || fail "pat-log info: $info"
-    echo "$info" | grep -q "^state: complete, indexed" && echo "$info" | grep -q "^chunks: [0-9]*, [0-9]* zstd$" ||
+    grep -q "^state: complete, indexed" <<< "$info" && grep -q "^chunks: [0-9]*, [0-9]* zstd$" <<< "$info" ||
       fail "pat-log info: $info"
     grep -q "^log_file: closed (messages [1-9][0-9]*, chunks [1-9][0-9]*, bytes [1-9][0-9]*, lost 0)$" "$work/fw.out" ||
       fail "the final status does not report the closed log: $(grep '^log_' "$work/fw.out")"
@@ -324,8 +324,8 @@ case $scenario in
     start --duration 6
     for _ in $(seq 400); do grep -q "^pat-firmware: log stopped" "$work/fw.out" && break; sleep 0.05; done
     live=$("$ctl" --socket "$work/operator.sock" status 2>&1) || fail "pat-ctl status: $live"
-    echo "$live" | grep -q "^log_file: stopped (messages [1-9][0-9]*, chunks [1-9][0-9]*, bytes [0-9]*, lost [1-9][0-9]*)$" &&
-      echo "$live" | grep -q "^log_error: mcap $work/fw.mcap: write failed: File too large" ||
+    grep -q "^log_file: stopped (messages [1-9][0-9]*, chunks [1-9][0-9]*, bytes [0-9]*, lost [1-9][0-9]*)$" <<< "$live" &&
+      grep -q "^log_error: mcap $work/fw.mcap: write failed: File too large" <<< "$live" ||
       fail "pat-ctl status during the run does not show the stopped log: $(echo "$live" | grep -E '^(state|log_)')"
     check "pat-ctl status during the run: $(echo "$live" | grep -E '^(state|log_file):' | tr '\n' ' ')"
     finish
@@ -392,7 +392,7 @@ case $scenario in
     grep -q "lifecycle: .*DAMPING -> OFF ($reason" "$work/fw.out" || fail "DAMPING did not end in OFF with the reason kept"
     check "$fault: STEP -> DAMPING -> OFF, reason '$reason' latched"
     line=$(grep "on the bus after the run" "$work/sim.out")
-    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+    grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" <<< "$line" || fail "motors not switched off: $line"
     check "damping then one exit-motor-mode frame per motor: $line"
     ;;
   bad-frames|late-replies)
@@ -421,7 +421,7 @@ case $scenario in
       check "pat-firmware counted the late ticks: stale_joint_reads $stale"
     fi
     line=$(grep "on the bus after the run" "$work/sim.out")
-    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+    grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" <<< "$line" || fail "motors not switched off: $line"
     check "then damping and one exit-motor-mode frame per motor: $line"
     ;;
   imu-checksum|imu-frozen|mocap-nan)
@@ -445,7 +445,7 @@ case $scenario in
         check "pat-firmware rejected $rejected mocap packets" ;;
     esac
     line=$(grep "on the bus after the run" "$work/sim.out")
-    echo "$line" | grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" || fail "motors not switched off: $line"
+    grep -q "exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" <<< "$line" || fail "motors not switched off: $line"
     check "damping then one exit-motor-mode frame per motor: $line"
     ;;
   all-motors-silent|motor-error-code|bus-off|joint-full-scale|imu-nan|encoder-slip|torque-limit|joint-velocity-implausible)
@@ -485,7 +485,7 @@ case $scenario in
         [ $(( flags & 64 )) -ne 0 ] || fail "the tick log's fault_flags $flags lack the bus error bit 0x40"
         line=$(grep "on the bus after the run" "$work/sim.out")
         # (the count starts at `step`: "other" holds the stepping commands before the fault)
-        echo "$line" | grep -q "damping commands 0, zero-torque 6, other [0-9]*; exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" ||
+        grep -q "damping commands 0, zero-torque 6, other [0-9]*; exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" <<< "$line" ||
           fail "not zero torque then one exit-motor-mode frame per motor: $line"
         check "transport_errors $errors, tick log fault_flags $flags (bus error); then zero torque and one exit-motor-mode frame per motor, nothing after" ;;
       *) check_bus_damped ;;
@@ -536,9 +536,9 @@ case $scenario in
     # The bus never comes back: the firmware keeps retrying the off sequence (every send fails), stays in
     # DAMPING with the fault latched and says so, until the operator's `off` ends it.
     wait_for_safe_off_retries
-    echo "$status" | grep -q "^state: DAMPING" && echo "$status" | grep -q "^fault_latched: yes" &&
-      echo "$status" | grep -q "^reason: bus error" || fail "pat-ctl status while retrying: $(echo "$status" | head -n 3)"
-    echo "$status" | grep -q "^safe_off: retrying (attempts [0-9]*, motors confirmed off 0/6)" || fail "safe_off line: $status"
+    grep -q "^state: DAMPING" <<< "$status" && grep -q "^fault_latched: yes" <<< "$status" &&
+      grep -q "^reason: bus error" <<< "$status" || fail "pat-ctl status while retrying: $(echo "$status" | head -n 3)"
+    grep -q "^safe_off: retrying (attempts [0-9]*, motors confirmed off 0/6)" <<< "$status" || fail "safe_off line: $status"
     errors=$(echo "$status" | sed -n 's/^transport_errors: \([0-9]*\)/\1/p')
     [ "${errors:-0}" -ge $(( attempts * 12 )) ] || fail "transport_errors $errors for $attempts attempts of 12 frames"
     check "pat-ctl status: DAMPING (bus error, latched), safe_off retrying, $attempts attempts, transport_errors $errors"
@@ -549,8 +549,8 @@ case $scenario in
     status=$("$ctl" --socket "$work/operator.sock" status 2>&1)
     kill -TERM "$fw_pid"; wait "$fw_pid"; fw_rc=$?; fw_pid=""
     grep -q "lifecycle: .*DAMPING -> OFF (operator: off)" "$work/fw.out" || fail "the operator's off did not end it: $(grep lifecycle: "$work/fw.out" | tail -n 1)"
-    echo "$status" | grep -q "^state: OFF" && echo "$status" | grep -q "^fault_latched: yes" &&
-      echo "$status" | grep -q "^safe_off: abandoned (attempts [0-9]*, motors confirmed off 0/6)" ||
+    grep -q "^state: OFF" <<< "$status" && grep -q "^fault_latched: yes" <<< "$status" &&
+      grep -q "^safe_off: abandoned (attempts [0-9]*, motors confirmed off 0/6)" <<< "$status" ||
       fail "pat-ctl status after off: $(echo "$status" | grep -E '^(state|fault_latched|safe_off)')"
     check "pat-ctl off: DAMPING -> OFF (operator: off), fault still latched, safe_off abandoned with 0/6 confirmed"
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
@@ -580,9 +580,9 @@ case $scenario in
     runs=$(node "$src/tools/replay/check_mcap.mjs" "$work/fw.mcap" --runs /lifecycle:safe_off --runs /lifecycle:state) ||
       fail "the firmware's MCAP log did not read back: $runs"
     echo "$runs" | grep "^runs"
-    echo "$runs" | grep -Eq '^runs /lifecycle safe_off: "idle" x[0-9]+ -> "retrying" x[0-9]+ -> "abandoned" x[0-9]+$' ||
+    grep -Eq '^runs /lifecycle safe_off: "idle" x[0-9]+ -> "retrying" x[0-9]+ -> "abandoned" x[0-9]+$' <<< "$runs" ||
       fail "/lifecycle safe_off is not idle -> retrying -> abandoned"
-    echo "$runs" | grep -Eq '^runs /lifecycle state: .*"STEP" x[0-9]+ -> "DAMPING" x[0-9]+ -> "OFF" x[0-9]+$' ||
+    grep -Eq '^runs /lifecycle state: .*"STEP" x[0-9]+ -> "DAMPING" x[0-9]+ -> "OFF" x[0-9]+$' <<< "$runs" ||
       fail "/lifecycle state does not end STEP -> DAMPING -> OFF"
     check "the MCAP log's /lifecycle: safe_off idle -> retrying -> abandoned, state STEP -> DAMPING -> OFF"
     ;;
@@ -621,8 +621,8 @@ case $scenario in
     [ "$1" -ge 250 ] && [ "$2" -eq 0 ] && [ "$4" = confirmed ] && [ "$5" = "$attempts" ] && [ "$6" = 6 ] ||
       fail "tick log: retrying rows $1 (not DAMPING $2), last attempts while retrying $3, last row '$4 $5 $6'"
     check "tick log: $1 DAMPING rows with safe_off retrying (attempts up to $3), then confirmed, $5 attempts, 6/6 motors"
-    echo "$status" | grep -q "^state: OFF" && echo "$status" | grep -q "^fault_latched: yes" &&
-      echo "$status" | grep -q "^safe_off: confirmed (attempts $attempts, motors confirmed off 6/6)" ||
+    grep -q "^state: OFF" <<< "$status" && grep -q "^fault_latched: yes" <<< "$status" &&
+      grep -q "^safe_off: confirmed (attempts $attempts, motors confirmed off 6/6)" <<< "$status" ||
       fail "pat-ctl status: $(echo "$status" | grep -E '^(state|reason|fault_latched|safe_off)')"
     check "pat-ctl status: OFF, fault latched, $(echo "$status" | grep '^safe_off:')"
     # What the simulator saw: frames lost while the bus was off (at least the five attempts of 12 frames), and,
@@ -632,7 +632,7 @@ case $scenario in
     [ "${lost:-0}" -ge 60 ] || fail "frames lost while off: '${lost}' (expected at least 5 x 12)"
     grep -q "bus off: .* motor mode at the end: 0 0 0 0 0 0$" "$work/sim.out" || fail "a motor still in motor mode: $(grep 'bus off:' "$work/sim.out")"
     line=$(grep "on the bus after the run" "$work/sim.out")
-    echo "$line" | grep -q "damping commands 0, zero-torque 6, other 0; exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" ||
+    grep -q "damping commands 0, zero-torque 6, other 0; exit motor mode per motor: 1 1 1 1 1 1; commands after exit 0" <<< "$line" ||
       fail "after the bus came back, not zero torque then one exit per motor: $line"
     check "pat-sim: $lost frames lost while off; after the bus was back zero torque and one exit per motor, every motor out of motor mode"
     [ "$fw_rc" -eq 0 ] || fail "pat-firmware exited $fw_rc after SIGTERM"
@@ -915,9 +915,9 @@ SCRIPT
       "${rates[@]}" || fail "check_live"
     rss_after=$(rss)
     live=$("$ctl" --socket "$work/operator.sock" status 2>&1) || fail "pat-ctl status: $live"
-    echo "$live" | grep -q "^live: listening ws://127.0.0.1:[0-9]* (clients 0 of 3; connections [0-9]*, refused 3, disconnected [1-9][0-9]*; published [1-9][0-9]*, dropped [1-9][0-9]*; records not handed over $handed_over)$" ||
+    grep -q "^live: listening ws://127.0.0.1:[0-9]* (clients 0 of 3; connections [0-9]*, refused 3, disconnected [1-9][0-9]*; published [1-9][0-9]*, dropped [1-9][0-9]*; records not handed over $handed_over)$" <<< "$live" ||
       fail "pat-ctl status: $(echo "$live" | grep '^live')"
-    echo "$live" | grep -q "^live_closed [0-9]*: 127.0.0.1:[0-9]*: refused: too many clients (3 connected, at most 3)" ||
+    grep -q "^live_closed [0-9]*: 127.0.0.1:[0-9]*: refused: too many clients (3 connected, at most 3)" <<< "$live" ||
       fail "pat-ctl status does not list the refused client: $(echo "$live" | grep '^live')"
     check "pat-ctl status: $(echo "$live" | grep '^live:')"
     finish
@@ -1005,19 +1005,19 @@ SCRIPT
     try "a button with two meanings" 's/^stop = BTN_EAST .*/stop = BTN_TL/' "gamepad.stop: BTN_TL is already gamepad.deadman"
     try "the same axis twice" 's/^vy.axis = .*/vy.axis = ABS_Y/' "gamepad.vy.axis: the same axis as gamepad.vx.axis"
     try "silence too short" 's/^silence_ms = 0 .*/silence_ms = 20/' "gamepad.silence_ms: 20 is below 50 ms"
-    out=$("$fw" --config "$work/none.cfg" 2>&1); [ $? -eq 1 ] && echo "$out" | grep -q "cannot open" || fail "missing file: $out"
+    out=$("$fw" --config "$work/none.cfg" 2>&1); [ $? -eq 1 ] && grep -q "cannot open" <<< "$out" || fail "missing file: $out"
     check "missing file -> $out"
-    out=$("$fw" --config "$work" 2>&1); [ $? -eq 1 ] && echo "$out" | grep -q "not a regular file" || fail "directory: $out"
+    out=$("$fw" --config "$work" 2>&1); [ $? -eq 1 ] && grep -q "not a regular file" <<< "$out" || fail "directory: $out"
     check "a directory -> $out"
     out=$("$fw" --bogus 2>&1); [ $? -eq 2 ] || fail "unknown option must exit 2: $out"
     check "unknown option -> exit 2"
-    out=$("$ctl" --socket "$work/none.sock" step 2>&1); [ $? -eq 1 ] && echo "$out" | grep -q "cannot reach" || fail "pat-ctl without firmware: $out"
+    out=$("$ctl" --socket "$work/none.sock" step 2>&1); [ $? -eq 1 ] && grep -q "cannot reach" <<< "$out" || fail "pat-ctl without firmware: $out"
     check "pat-ctl without a firmware -> $out"
     out=$("$ctl" jump 2>&1); [ $? -eq 2 ] || fail "pat-ctl unknown command must exit 2: $out"
     check "pat-ctl unknown command -> exit 2"
     for bad in "walk" "walk 0.1 0" "walk nan 0 0" "walk 0x1 0 0" "walk 0.1 0 inf" "walk 11 0 0" "walk 0.1 0 0 --for 0"                "walk 0.1 0 0 --for" "walk 0.1 0 0 --four 2" "walk 0.1 0 0 --for 2 extra"; do
       out=$("$ctl" --socket "$work/none.sock" $bad 2>&1); rc=$?
-      [ $rc -eq 2 ] && echo "$out" | grep -q "^pat-ctl: .*walk" || fail "pat-ctl $bad: exit $rc (expected 2): $out"
+      [ $rc -eq 2 ] && grep -q "^pat-ctl: .*walk" <<< "$out" || fail "pat-ctl $bad: exit $rc (expected 2): $out"
       check "pat-ctl $bad -> exit 2: $(echo "$out" | head -1)"
     done
     ;;

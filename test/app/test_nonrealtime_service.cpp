@@ -20,12 +20,19 @@
 namespace rmpwbc::app {
 namespace {
 
-TEST(NonRealtimeService, AnswersTheOperatorWhileRecordsArriveFasterThanItTakesThem) {
+// A lockstep robot's configuration whose log formats every record into /dev/null (nothing kept), so that the
+// service is slower than a producer that pushes as fast as it can.
+RobotConfig slowLogConfig(const std::string& name) {
   RobotConfig config;
-  config.operator_socket = "/tmp/rmpwbc-nrt-test-" + std::to_string(::getpid()) + ".sock";
-  config.log_path = "/dev/null";  // the CSV log: every record formatted, nothing kept
+  config.operator_socket = "/tmp/rmpwbc-" + name + "-" + std::to_string(::getpid()) + ".sock";
+  config.log_path = "/dev/null";
   config.log_every_ticks = 1;
   config.loop_mode = LoopMode::kLockstep;
+  return config;
+}
+
+TEST(NonRealtimeService, AnswersTheOperatorWhileRecordsArriveFasterThanItTakesThem) {
+  const RobotConfig config = slowLogConfig("nrt-test");
   auto ring = std::make_unique<RecordRing>();  // 1024 records: too large for the stack
   RecordRing& records = *ring;
   CommandRing commands;
@@ -66,12 +73,8 @@ TEST(NonRealtimeService, AnswersTheOperatorWhileRecordsArriveFasterThanItTakesTh
 // the record of the tick that took the command can be hundreds back in the ring, and the answer must not be
 // "pending" for a command already handled (pat-sim hil asks once for `step`'s result and stops on anything else).
 TEST(NonRealtimeService, AResultCountsEveryTickRecordAlreadyWrittenHoweverFarBehindTheLogIs) {
-  RobotConfig config;
-  config.operator_socket = "/tmp/rmpwbc-nrt-result-test-" + std::to_string(::getpid()) + ".sock";
-  config.log_path = "/dev/null";
-  config.log_every_ticks = 1;
-  config.loop_mode = LoopMode::kLockstep;
-  auto ring = std::make_unique<RecordRing>();
+  const RobotConfig config = slowLogConfig("nrt-result-test");
+  auto ring = std::make_unique<RecordRing>();  // 1024 records: too large for the stack
   RecordRing& records = *ring;
   CommandRing commands;
   NonRealtimeService service(config, records, commands);

@@ -44,10 +44,12 @@ const char* padStateWord(TeleopState s) {
 
 }  // namespace
 
-NonRealtimeService::NonRealtimeService(const RobotConfig& config, RecordRing& records, CommandRing& commands)
+NonRealtimeService::NonRealtimeService(const RobotConfig& config, RecordRing& records, CommandRing& commands,
+                                       CommandResultRing& results)
     : config_(config),
       records_(records),
       commands_(commands),
+      results_(results),
       tick_total_(std::make_unique<hal::rt::ExecutionHistogram<>>()),
       tick_read_(std::make_unique<hal::rt::ExecutionHistogram<>>()),
       tick_control_(std::make_unique<hal::rt::ExecutionHistogram<>>()),
@@ -167,7 +169,33 @@ void NonRealtimeService::loop() {
         ::sendto(fd_, reply.data(), reply.size(), MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer), peer_len);
       }
     }
+    takeResults();
     behind = drainRecords(kRecordsPerPass) == kRecordsPerPass;
+  }
+}
+
+void NonRealtimeService::takeResults() {
+  CommandResult result;
+  while (results_.pop(result)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    kept_results_[result.sequence % kKeptResults] = result;
+    if (result.sequence > newest_result_) newest_result_ = result.sequence;
+  }
+}
+
+void NonRealtimeService::answerResult(std::uint32_t sequence, std::string& reply) {
+  takeResults();
+  std::lock_guard<std::mutex> lock(mutex_);
+  const CommandResult& kept = kept_results_[sequence % kKeptResults];
+  if (sequence == 0 || sequence >= next_sequence_) reply = "error: no command " + std::to_string(sequence);
+  else if (kept.sequence == sequence) reply = kept.text.data();
+  else if (sequence > newest_result_) reply = "pending";
+  else if (sequence + kKeptResults <= newest_result_) {
+    reply = "error: result of command " + std::to_string(sequence) + " no longer kept (only the last " +
+            std::to_string(kKeptResults) + ")";
+  } else {
+    reply = "error: result of command " + std::to_string(sequence) + " lost (" + std::to_string(results_.dropped()) +
+            " results dropped: this thread did not take them in time)";
   }
 }
 
@@ -177,20 +205,19 @@ void NonRealtimeService::handleRequest(const std::string& request, std::string& 
     ++counters_.operator_requests;
   }
   if (request == "status") {
+    // The newest tick the control thread has handed over, not the last one the log has taken: behind the log, the
+    // robot's state and a command's effect show at once (this thread is the ring's consumer, so it may peek).
+    TickLogRecord newest;
+    if (records_.peekNewest(newest)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      newest_ = newest;
+      have_newest_ = true;
+    }
     reply = statusText();
     return;
   }
   if (request.rfind("result ", 0) == 0) {
-    const std::uint32_t n = static_cast<std::uint32_t>(std::strtoul(request.c_str() + 7, nullptr, 10));
-    // The answer is about ticks that have run: every record already in the ring (at most its capacity, so the drain
-    // ends even when the ticks outrun it), not one pass's worth: behind the log, the tick that took the command
-    // may be hundreds of records back, and pat-sim hil asks once for `step`'s result.
-    drainRecords(RecordRing::capacity());
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (n == 0 || n >= next_sequence_) reply = "error: no command " + request.substr(7);
-    else if (n > last_result_sequence_) reply = "pending";
-    else if (n == last_result_sequence_) reply = last_result_;
-    else reply = "error: result of command " + std::to_string(n) + " no longer kept (only the last)";
+    answerResult(static_cast<std::uint32_t>(std::strtoul(request.c_str() + 7, nullptr, 10)), reply);
     return;
   }
   OperatorMessage message;
@@ -222,10 +249,6 @@ std::size_t NonRealtimeService::drainRecords(std::size_t max_records) {
     tick_write_->record(r.write_ns);
     if (config_.loop_mode == LoopMode::kRealtime) wake_->record(r.wake_latency_ns);
     if (r.overrun) ++overruns_;
-    if (r.command != OperatorCommand::kNone) {
-      last_result_sequence_ = r.command_sequence;
-      last_result_ = r.command_result.data();
-    }
     // Every lifecycle transition since the last record, in order, on the program's output.
     for (std::uint32_t n = printed_transitions_ + 1; n <= r.transitions; ++n) {
       const LifecycleTransition& t = r.history[(n - 1) % kLifecycleHistory];
@@ -268,10 +291,10 @@ std::size_t NonRealtimeService::drainRecords(std::size_t max_records) {
 std::string NonRealtimeService::statusText() {
   std::string extra = extra_status_ ? extra_status_() : std::string();
   std::lock_guard<std::mutex> lock(mutex_);
-  const TickLogRecord& r = latest_;
+  const TickLogRecord& r = have_newest_ && newest_.tick > latest_.tick ? newest_ : latest_;
   std::ostringstream s;
   s << "state: " << toString(r.state) << "\n";
-  s << "reason: " << (have_latest_ ? r.reason.data() : "start-up") << "\n";
+  s << "reason: " << (have_latest_ || have_newest_ ? r.reason.data() : "start-up") << "\n";
   s << "fault_latched: " << yesNo(r.fault_latched) << "\n";
   s << "loop: " << (config_.loop_mode == LoopMode::kLockstep ? "lockstep" : "realtime") << "\n";
   s << "tick: " << r.tick << "\n";

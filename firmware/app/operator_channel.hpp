@@ -8,6 +8,7 @@
 // Anything else -> "error: <why>". The protocol is text so that `socat` works as well as pat-ctl.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -24,6 +25,14 @@ struct OperatorMessage {
   // +infinity: until replaced by another walk, step, stop or damp).
   double vx = 0.0, vy = 0.0, wz = 0.0;
   double duration = 0.0;
+};
+
+// What the control thread hands back on the tick that takes command `sequence` (through its own lock-free ring, so
+// that `result <n>` is answered as soon as the tick has run, however far behind the log is).
+struct CommandResult {
+  std::uint32_t sequence = 0;
+  OperatorCommand command = OperatorCommand::kNone;
+  std::array<char, 128> text{};  // "accepted", "applied ..." (walk) or "refused: <why>"
 };
 
 // The largest magnitude `walk` takes before it is a usage error rather than a request to clamp (m/s, rad/s):

@@ -81,7 +81,8 @@ PatRobot::PatRobot(RobotConfig config)
       controller_(std::make_unique<Controller>()),
       records_(std::make_unique<RecordRing>()),
       commands_(std::make_unique<CommandRing>()),
-      service_(config_, *records_, *commands_),
+      results_(std::make_unique<CommandResultRing>()),
+      service_(config_, *records_, *commands_, *results_),
       gamepad_(config_.gamepad) {
   teleop_.configure(config_.gamepad, controller_config_.walk, config_.period_us);
   overrun_guard_ = OverrunGuard(OverrunLimits{static_cast<std::uint32_t>(config_.max_missed_deadlines),
@@ -230,7 +231,7 @@ void PatRobot::checkDeadline(bool overrun, std::uint32_t missed) {
 
 void PatRobot::tick(std::int64_t now_ns, bool shutdown) {
   now_ns_ = now_ns;
-  record_.command = OperatorCommand::kNone;
+  command_result_.command = OperatorCommand::kNone;
   const std::int64_t t0 = hal::rt::MonotonicClock::nowNs();
   controller_fault_flags_ = 0;
   readSensors(now_ns);
@@ -390,13 +391,13 @@ void PatRobot::takeOperatorCommand() {
     if (safe_off_.retrying()) safe_off_.abandon();
     goOff("operator: off");
   }
-  record_.command = m.command;
-  record_.command_sequence = m.sequence;
+  command_result_.command = m.command;
+  command_result_.sequence = m.sequence;
   if (described) return;  // takeWalkCommand wrote what was applied
   if (refusal == nullptr) {
-    copyText(record_.command_result, "accepted");
+    copyText(command_result_.text, "accepted");
   } else {
-    std::snprintf(record_.command_result.data(), record_.command_result.size(), "refused: %s", refusal);
+    std::snprintf(command_result_.text.data(), command_result_.text.size(), "refused: %s", refusal);
   }
 }
 
@@ -414,13 +415,13 @@ void PatRobot::takeWalkCommand(const OperatorMessage& m, const char*& refusal) {
   if (refusal != nullptr) return;
   control::VelocityCommandStatus st;
   const control::ShapedVelocityCommand target = control::velocityCommandTarget(controller_config_.walk, request, now, st);
-  describeApplied(record_.command_result.data(), record_.command_result.size(), request, target, st);
+  describeApplied(command_result_.text.data(), command_result_.text.size(), request, target, st);
   if (std::isinf(m.duration)) {
     teleop_events_.add(tick_, "pat-ctl walk %g %g %g until replaced: %s", m.vx, m.vy, m.wz,
-                       record_.command_result.data());
+                       command_result_.text.data());
   } else {
     teleop_events_.add(tick_, "pat-ctl walk %g %g %g for %g s: %s", m.vx, m.vy, m.wz, m.duration,
-                       record_.command_result.data());
+                       command_result_.text.data());
   }
 }
 
@@ -829,6 +830,8 @@ void PatRobot::publishRecord() {
     r.teleop_history = teleop_events_.history();
   }
   records_->push(r);
+  // After the record: once the operator has the result, status shows this tick or a later one.
+  if (command_result_.command != OperatorCommand::kNone) results_->push(command_result_);
 }
 
 }  // namespace rmpwbc::app

@@ -102,6 +102,7 @@ class PatRobot {
   hal::mocap::UdpMocapPort mocap_;
   std::unique_ptr<RecordRing> records_;
   std::unique_ptr<CommandRing> commands_;
+  std::unique_ptr<CommandResultRing> results_;
   NonRealtimeService service_;
   RobotLifecycle lifecycle_;
   OverrunGuard overrun_guard_;  // real-time mode: a gap or persistent overruns with the motors stiff -> DAMPING
@@ -116,6 +117,7 @@ class PatRobot {
   io::SensorFrame<kJoints> sensors_{};
   io::CommandFrame<kJoints> commands_out_{};
   TickLogRecord record_{};
+  CommandResult command_result_{};  // the operator command taken this tick (kNone: none) and its outcome
   std::int64_t tick_ = 0;
   std::int64_t now_ns_ = 0;
   std::int64_t state_entry_tick_ = 0;

@@ -82,11 +82,6 @@ struct TickLogRecord {
   std::uint64_t imu_packets = 0, imu_rejected = 0;
   std::uint64_t mocap_accepted = 0, mocap_rejected = 0, mocap_lost = 0;
 
-  // The operator command handled this tick (kNone if none) and its outcome.
-  std::uint32_t command_sequence = 0;
-  OperatorCommand command = OperatorCommand::kNone;
-  std::array<char, 128> command_result{};  // "accepted", "applied ..." (walk) or why it was refused
-
   // The walking command (velocity_command_source.hpp): who commands, the request handed to the controller (body
   // frame: m/s, m/s, rad/s; valid_until on the controller's clock, s, +inf: until replaced) and what the shaper makes
   // of it this tick (firmware/control/velocity_command.hpp). Zero outside STEP.

@@ -43,6 +43,16 @@ class SpscRing {
     return true;
   }
 
+  // Consumer only: a copy of the newest element still in the ring, without taking anything (false when empty). Safe
+  // while the producer goes on: it can write that slot again only after the consumer's index has passed it.
+  bool peekNewest(T& value) const {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    const std::size_t head = head_.load(std::memory_order_acquire);
+    if (tail == head) return false;
+    value = slots_[(head - 1) & (kCapacity - 1)];
+    return true;
+  }
+
   [[nodiscard]] std::size_t size() const {
     return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
   }

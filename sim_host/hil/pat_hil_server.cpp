@@ -274,7 +274,7 @@ HilResult runHilServer(const HilOptions& o) {
     }
     if (!pending_results.empty()) {
       // The script's oldest pat-ctl command: taken on the tick that just ended unless another was queued before it
-      // (one command per tick). Its record may still be on its way to the program's status: a moment's retry.
+      // (one command per tick). Its result may still be on its way back from the control thread: a moment's retry.
       std::string outcome = "pending";
       for (int attempt = 0; attempt < 100 && outcome == "pending"; ++attempt) {
         if (attempt > 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <thread>
 
 #include "hal/can/lockstep_transport.hpp"
@@ -146,6 +147,64 @@ TEST(SpscRing, ValuesCrossThreadsInOrderAndAFullRingDropsAndCounts) {
   EXPECT_TRUE(tiny.push(2));
   EXPECT_FALSE(tiny.push(3));
   EXPECT_EQ(tiny.dropped(), 1u);
+}
+
+// The operator's status reads the newest tick record while the log is still taking older ones: the peek sees a
+// whole element that was pushed, never one older than a peek before it while nothing was taken, and takes nothing.
+TEST(SpscRing, PeekNewestCopiesTheLastPushedWholeWhileTheProducerGoesOn) {
+  struct Value {
+    std::uint64_t n = 0;
+    std::array<std::uint64_t, 16> copies{};
+  };
+  auto ring = std::make_unique<rt::SpscRing<Value, 8>>();
+  Value v;
+  EXPECT_FALSE(ring->peekNewest(v));
+  for (std::uint64_t i = 1; i <= 3; ++i) {
+    Value w;
+    w.n = i;
+    w.copies.fill(i);
+    ASSERT_TRUE(ring->push(w));
+  }
+  ASSERT_TRUE(ring->peekNewest(v));
+  EXPECT_EQ(v.n, 3u);
+  EXPECT_EQ(ring->size(), 3u) << "a peek takes nothing";
+  ASSERT_TRUE(ring->pop(v));
+  EXPECT_EQ(v.n, 1u) << "the oldest is still first";
+
+  // The producer pushes as the control thread does (a full ring drops); the consumer peeks, then takes one.
+  constexpr std::uint64_t kCount = 200000;
+  std::atomic<bool> done{false};
+  std::uint64_t last_accepted = 3;  // read after the join
+  std::thread producer([&] {
+    for (std::uint64_t i = 4; i <= kCount; ++i) {
+      Value w;
+      w.n = i;
+      w.copies.fill(i);
+      if (ring->push(w)) last_accepted = i;
+    }
+    done.store(true, std::memory_order_release);
+  });
+  bool whole = true, monotonic = true;
+  std::uint64_t newest_seen = 0, peeks = 0;
+  bool last = false;
+  do {  // once more after the producer is done: the ring then holds its last elements
+    last = done.load(std::memory_order_acquire);
+    if (ring->peekNewest(v)) {
+      ++peeks;
+      for (std::uint64_t c : v.copies) whole = whole && c == v.n;
+      monotonic = monotonic && v.n >= newest_seen;  // a slot not yet written again would hold an older element
+      newest_seen = v.n;
+    }
+    if (!last) static_cast<void>(ring->pop(v));
+  } while (!last);
+  producer.join();
+  EXPECT_TRUE(whole) << "a peek copied an element the producer was writing";
+  EXPECT_TRUE(monotonic) << "a peek saw an older element than the one before it";
+  EXPECT_GT(peeks, 0u);
+  EXPECT_EQ(newest_seen, last_accepted) << "the last peek, after the producer, sees the last element it pushed";
+  while (ring->pop(v)) {
+  }
+  EXPECT_FALSE(ring->peekNewest(v)) << "empty: nothing to peek";
 }
 
 // The gamepad's hand-off: a writer thread publishes 200,000 values whose fields must agree; the reader sees only

@@ -14,10 +14,6 @@ endforeach()
 # checks the same run for memory and undefined-behaviour errors (docs/testing.md, "What skips, where, and why").
 if(RMPWBC_SANITIZE OR RMPWBC_SANITIZE_THREAD)
   set_tests_properties(Hil.live-view PROPERTIES ENVIRONMENT "RMPWBC_SANITIZER_BUILD=1")
-  # The MCAP log's writer under a sanitizer falls up to the ring's 1,024 records behind the ticks while the robot is
-  # held; beside another test, taking them before answering `result` for `step` took over the 2 s pat-sim hil waits
-  # (an open problem: the operator's answer should not wait for the log, CHANGELOG). Alone they pass.
-  set_tests_properties(Hil.mcap-log Hil.mcap-log-full-disk PROPERTIES RUN_SERIAL TRUE)
 endif()
 # The soak's short version (make soak is the hour): scripts/soak.sh for 20 s of stepping with the log and a live client.
 add_test(NAME Hil.soak-short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_short.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

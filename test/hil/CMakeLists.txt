@@ -11,9 +11,10 @@ foreach(scenario stepping push-baseline push-proposed push-no-avoidance missing-
 endforeach()
 # Under a sanitizer the firmware runs several times slower than on the robot, so the live view's wall-clock delivery
 # (every message at its rate, no record left behind) is checked in the Release build only; the sanitizer build
-# checks the same run for memory and undefined-behaviour errors (docs/testing.md, "What skips, where, and why").
+# checks the same run for memory and undefined-behaviour errors (docs/testing.md, "What skips, where, and why"), and
+# the full-disk scenario, whose log writer must keep up with the loop, runs at half real time there.
 if(RMPWBC_SANITIZE OR RMPWBC_SANITIZE_THREAD)
-  set_tests_properties(Hil.live-view PROPERTIES ENVIRONMENT "RMPWBC_SANITIZER_BUILD=1")
+  set_tests_properties(Hil.live-view Hil.mcap-log-full-disk PROPERTIES ENVIRONMENT "RMPWBC_SANITIZER_BUILD=1")
 endif()
 # The soak's short version (make soak is the hour): scripts/soak.sh for 20 s of stepping with the log and a live client.
 add_test(NAME Hil.soak-short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/soak_short.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

@@ -321,7 +321,13 @@ case $scenario in
     sed -i -e "s#^path = .*pat-firmware.csv#path = $work/fw.mcap#" "$work/robot.cfg"
     grep -q "^path = $work/fw.mcap" "$work/robot.cfg" || fail "could not set log.path in the robot configuration"
     fw_wrap=(bash -c 'trap "" XFSZ; ulimit -f 400; exec "$0" "$@"')
-    start --duration 6
+    # Unpaced, the lockstep loop runs as fast as it can and the log writer must keep up with it. Under a sanitizer
+    # (RMPWBC_SANITIZER_BUILD) with another test on the two cores it falls more than the ring's 1,024 records behind
+    # before the disk is full (the operator's answers no longer hold the simulator while it catches up), so there the
+    # run is paced at half the robot's real time: "no record dropped" is judged at a pace the robot could run at.
+    pace=()
+    [ -n "${RMPWBC_SANITIZER_BUILD:-}" ] && pace=(--pace 0.5)
+    start --duration 6 "${pace[@]}"
     for _ in $(seq 400); do grep -q "^pat-firmware: log stopped" "$work/fw.out" && break; sleep 0.05; done
     live=$("$ctl" --socket "$work/operator.sock" status 2>&1) || fail "pat-ctl status: $live"
     grep -q "^log_file: stopped (messages [1-9][0-9]*, chunks [1-9][0-9]*, bytes [0-9]*, lost [1-9][0-9]*)$" <<< "$live" &&

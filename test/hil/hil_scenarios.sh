@@ -909,11 +909,13 @@ SCRIPT
     sampler_pid=$!
     # Under a sanitizer (RMPWBC_SANITIZER_BUILD, test/hil/CMakeLists.txt) the rates, the watcher's gaps and the
     # records not handed over are wall-clock properties of a program running several times slower: not checked.
+    # The same holds for the log's ring: beside another test, with the live view's threads and six clients, the
+    # ASan log writer can fall more than its 1,024 records behind even at half pace (21 dropped of 21,901 in CI).
     rates=(--rates "/tf=50,/joint_states=50,/sensors=20,/base_state=20,/controller/status=50,/timing=10,/lifecycle=5")
-    handed_over=0
+    handed_over=0 ring_dropped=0
     if [ -n "${RMPWBC_SANITIZER_BUILD:-}" ]; then
-      rates=(); handed_over='[0-9]*'
-      echo "sanitizer build: paced at 0.5 of real time; rates, gaps and records not handed over not checked (wall-clock properties; the Release build checks them)"
+      rates=(); handed_over='[0-9]*' ring_dropped='[0-9]*'
+      echo "sanitizer build: paced at 0.5 of real time; rates, gaps, records not handed over and log records dropped not checked (wall-clock properties; the Release build checks them)"
     fi
     node "$src/tools/replay/check_live.mjs" "$url" --schemas-out "$work/advertised.json" --seconds 3 --min-count 2 \
       --bad all --max-clients 3 --stall-seconds 12 \
@@ -944,10 +946,10 @@ SCRIPT
     grep -q "^control_thread_allocations: 0$" "$work/fw.out" || fail "the control thread allocated after start-up"
     grep -q "^overruns: 0$" "$work/fw.out" || fail "overruns: $(grep '^overruns' "$work/fw.out")"
     grep -q "^mpc_requests: [1-9][0-9]* (late 0)$" "$work/fw.out" || fail "MPC results late or no MPC"
-    grep -q "log_records: [0-9]* (dropped 0)" "$work/fw.out" || fail "log records dropped"
+    grep -q "log_records: [0-9]* (dropped $ring_dropped)" "$work/fw.out" || fail "log records dropped: $(grep '^log_records' "$work/fw.out")"
     grep -q "^log_file: closed (messages [1-9][0-9]*, chunks [1-9][0-9]*, bytes [1-9][0-9]*, lost 0)$" "$work/fw.out" ||
       fail "the log lost messages: $(grep '^log_file' "$work/fw.out")"
-    check "the control thread did not notice: zero allocations, no overrun, no late MPC result, no record dropped, the log whole; $(grep '^tick_control_us' "$work/fw.out")"
+    check "the control thread did not notice: zero allocations, no overrun, no late MPC result, $(grep '^log_records' "$work/fw.out"), the log whole; $(grep '^tick_control_us' "$work/fw.out")"
     same_trajectory "$work/inproc/step.csv" "$work/hil/hil.csv" || fail "the HIL trajectory with the live view differs from the in-process run"
     check "true state bit-identical to the in-process run while the clients came and went"
     rss_max=$(sort -n "$work/rss.txt" | tail -n 1)
